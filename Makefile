@@ -1,0 +1,31 @@
+# Two commands for a newcomer: `make report` and `make test`.
+# Both bootstrap .venv from nothing but python3.11 + pip.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+
+.PHONY: all report test bench exhaustive clean
+
+all: test
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e ".[test]"
+	touch $(STAMP)
+
+report: $(STAMP)
+	$(PY) -m reports all --out reports/out
+
+test: $(STAMP)
+	$(PY) -m pytest
+
+bench: $(STAMP)
+	$(PY) -m benchmarks --out benchmarks/out
+
+exhaustive: $(STAMP)
+	$(PY) -m pytest -m exhaustive tests
+
+clean:
+	rm -rf $(VENV) reports/out benchmarks/out

@@ -1,0 +1,31 @@
+"""fixedfloat: numbers as they live on a PixelFlow processing element.
+
+``fixed<size,exponent>`` (``FixedFormat``, ``Fixed``) and emulated IEEE
+floating point, every operation built from 8-bit ALU micro-operations
+(``fixedfloat.alu``) whose cycles come from one table (``fixedfloat.costs``).
+Two engines give identical bits and identical cycles: ``"microcode"`` (the
+byte-level reference) and ``"fast"`` (word-level numpy, the default).
+
+    import fixedfloat as ff
+    f = ff.FixedFormat(16, 8)
+    x = ff.Fixed.from_float([1.5, -2.25], f)
+    with ff.count_cycles() as c, ff.engine("microcode"):
+        y = ff.add(x, x, out=f)
+    c.cycles, c.by_op
+"""
+
+from .costs import CLOCK_HZ, MICRO_OP_CYCLES, cycles_to_us
+from .cycles import CycleCounter, count_cycles
+from .engine import ENGINES, current_engine, engine, set_engine
+from .fixed import (Fixed, absolute, add, cast, div, maximum, minimum, mod, mul, neg, shift,
+                    sqrt, sub)
+from .fixed_format import FixedFormat
+from .rounding import OVERFLOW_MODES, ROUNDING_MODES, current_rounding, rounding
+
+__all__ = [
+    "CLOCK_HZ", "MICRO_OP_CYCLES", "cycles_to_us", "CycleCounter", "count_cycles",
+    "ENGINES", "current_engine", "engine", "set_engine",
+    "Fixed", "FixedFormat", "absolute", "add", "cast", "div", "maximum", "minimum", "mod",
+    "mul", "neg", "shift", "sqrt", "sub",
+    "OVERFLOW_MODES", "ROUNDING_MODES", "current_rounding", "rounding",
+]

@@ -1,0 +1,252 @@
+"""The PE's 8-bit ALU: micro-operations over lanes.
+
+A *byte* here is a numpy ``uint8`` array with one element per processing
+element (PE); a *flag* is a ``uint8`` array of 0/1 per PE (the carry/borrow
+flag or the enable flag).  Every function below is one micro-operation: it
+computes its result for all lanes at once and charges
+``MICRO_OP_CYCLES[name]`` cycles once (a SIMD array pays per instruction, not
+per lane).  Multi-byte numbers are lists of bytes, least significant first
+(``fixedfloat.byteplanes``).
+
+Semantics are exact integer semantics on bytes; none of them depends on
+anything but its arguments.  The enable flag is modelled by ``select``: an
+enable-masked move writes ``a`` where the flag is set and keeps ``b``
+elsewhere, which is what a PE whose enable bit is clear does by not writing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .costs import MICRO_OP_CYCLES as _COST
+from .cycles import charge_micro as _charge
+
+U8 = np.uint8
+I32 = np.int32
+
+
+def _u8(x: np.ndarray) -> np.ndarray:
+    return (x & 0xFF).astype(U8)
+
+
+def const(value: int, lanes: int) -> np.ndarray:
+    """Broadcast the immediate byte ``value`` (0..255) to every lane."""
+    _charge("const", _COST["const"])
+    return np.full(lanes, value & 0xFF, dtype=U8)
+
+
+def move(a: np.ndarray) -> np.ndarray:
+    """Copy a byte."""
+    _charge("move", _COST["move"])
+    return a.copy()
+
+
+def flag_const(value: int, lanes: int) -> np.ndarray:
+    """Set (1) or clear (0) the carry flag in every lane."""
+    _charge("flag", _COST["flag"])
+    return np.full(lanes, 1 if value else 0, dtype=U8)
+
+
+def add(a: np.ndarray, b: np.ndarray, carry: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``a + b + carry`` -> (low byte, carry out)."""
+    _charge("add", _COST["add"])
+    t = a.astype(I32) + b + carry
+    return _u8(t), (t >> 8).astype(U8)
+
+
+def sub(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``a - b - borrow`` -> (low byte, borrow out: 1 if it went below 0)."""
+    _charge("sub", _COST["sub"])
+    t = a.astype(I32) - b - borrow
+    return _u8(t), (t < 0).astype(U8)
+
+
+def compare(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> np.ndarray:
+    """Borrow out of ``a - b - borrow`` (flag only; nothing written).
+
+    Chained from the low byte up, the final borrow is 1 exactly when the
+    unsigned multi-byte ``a < b``."""
+    _charge("compare", _COST["compare"])
+    return ((a.astype(I32) - b - borrow) < 0).astype(U8)
+
+
+def and_(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    _charge("logic", _COST["logic"])
+    return a & b
+
+
+def or_(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    _charge("logic", _COST["logic"])
+    return a | b
+
+
+def xor(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    _charge("logic", _COST["logic"])
+    return a ^ b
+
+
+def not_(a: np.ndarray) -> np.ndarray:
+    _charge("not", _COST["not"])
+    return ~a
+
+
+def sign(a: np.ndarray) -> np.ndarray:
+    """0xFF where bit 7 of ``a`` is set, else 0x00 (arithmetic shift by 7)."""
+    _charge("sign", _COST["sign"])
+    return _u8(-(a.astype(I32) >> 7))
+
+
+def funnel(hi: np.ndarray, lo: np.ndarray, k: int) -> np.ndarray:
+    """Low byte of the 16-bit ``(hi:lo) >> k`` for a constant 0 <= k <= 8.
+
+    Shifting a multi-byte number by a constant number of bits is one funnel
+    per result byte; whole-byte shifts are free (a different byte address)."""
+    if not 0 <= k <= 8:
+        raise ValueError(f"funnel shift amount {k} outside 0..8")
+    _charge("funnel", _COST["funnel"])
+    return _u8(((hi.astype(I32) << 8) | lo) >> k)
+
+
+def select(flag: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a`` where ``flag`` is 1, else ``b``: an enable-masked move."""
+    _charge("select", _COST["select"])
+    return np.where(flag.astype(bool), a, b).astype(U8)
+
+
+def flag_from(cond: np.ndarray) -> np.ndarray:
+    """Load the enable/carry flag from bit 0 of a byte."""
+    _charge("flag", _COST["flag"])
+    return (cond & 1).astype(U8)
+
+
+def flag_not(f: np.ndarray) -> np.ndarray:
+    """Invert a flag (flip the enable bits, as an ``else`` does)."""
+    _charge("flag", _COST["flag"])
+    return (f ^ 1).astype(U8)
+
+
+def flag_and(f: np.ndarray, g: np.ndarray) -> np.ndarray:
+    _charge("flag", _COST["flag"])
+    return f & g
+
+
+def flag_or(f: np.ndarray, g: np.ndarray) -> np.ndarray:
+    _charge("flag", _COST["flag"])
+    return f | g
+
+
+def mul(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unsigned 8x8 -> 16 multiply: (low byte, high byte)."""
+    _charge("mul", _COST["mul"])
+    t = a.astype(I32) * b
+    return _u8(t), _u8(t >> 8)
+
+
+def _as_int(x: np.ndarray, signed: bool) -> np.ndarray:
+    v = x.astype(I32)
+    return v - ((v & 0x80) << 1) if signed else v
+
+
+def mac(acc: np.ndarray, a: np.ndarray, b: np.ndarray, carry: np.ndarray, *,
+        a_signed: bool = False, b_signed: bool = False, acc_signed: bool = False,
+        carry_signed: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """One schoolbook multiply step: ``t = acc + a*b + carry``.
+
+    Returns (``t mod 256``, ``floor(t / 256)`` as a byte).  Each operand is
+    read as an unsigned byte, or as a two's-complement byte when its
+    ``*_signed`` flag is set (the multiplier supports signed operands; the
+    top byte of a signed number is its signed digit).  The caller guarantees
+    the carry fits a byte in the interpretation it next reads it with.
+    """
+    _charge("mac", _COST["mac"])
+    t = (_as_int(acc, acc_signed) + _as_int(a, a_signed) * _as_int(b, b_signed)
+         + _as_int(carry, carry_signed))
+    return _u8(t), _u8(t >> 8)
+
+
+def store(carry: np.ndarray) -> np.ndarray:
+    """Write a byte held in the ALU (a multiply row's final carry) to memory."""
+    _charge("store", _COST["store"])
+    return carry.astype(U8)
+
+
+def shift1(a: np.ndarray, carry_in: np.ndarray, left: bool = True, bits: int = 1
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """Shift a byte ``bits`` (1..7) places through the carry.
+
+    Left: ``(a << bits) | carry_in`` -> (byte, the ``bits`` top bits out).
+    Right: ``(a >> bits) | (carry_in << (8 - bits))`` -> (byte, the low bits out)."""
+    if not 1 <= bits <= 7:
+        raise ValueError(f"shift1 amount {bits} outside 1..7")
+    _charge("shift1", _COST["shift1"])
+    a32 = a.astype(I32)
+    if left:
+        return _u8((a32 << bits) | carry_in), (a32 >> (8 - bits)).astype(U8)
+    return (_u8((a32 >> bits) | (carry_in.astype(I32) << (8 - bits))),
+            (a32 & ((1 << bits) - 1)).astype(U8))
+
+
+def divstep(rem: np.ndarray, shift_in: np.ndarray, d: np.ndarray, carry: np.ndarray,
+            subtract: np.ndarray, *, top: bool = False, bits: int = 1
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One byte of a non-restoring divide (``bits`` = 1) or square-root
+    (``bits`` = 2) step.
+
+    The remainder byte is shifted left ``bits`` places with ``shift_in`` (the
+    top bits of the byte below, or the next dividend bits) entering at the
+    bottom, then ``d`` is added (``subtract`` = 0) or its complement is added
+    (``subtract`` = 1; the caller's low-byte carry is then 1).  Returns
+    (result byte, carry out, the bits shifted out of the top).
+
+    With ``top=True`` (the remainder's most significant byte) the carry out is
+    replaced by the *non-negative* flag of the widened remainder: the partial
+    remainder of a non-restoring step lies in [-D, D), one bit wider than its
+    bytes, and that extra sign bit is (carry out) xor (top bit shifted out)
+    xor (subtract) -- the ALU sets the flag from it at no extra cost.  For
+    ``bits`` = 2 the caller guarantees the remainder bytes have a spare top
+    bit, so the sign is bit 7 of the result.
+    """
+    _charge("divstep", _COST["divstep"])
+    r32 = rem.astype(I32)
+    shifted = ((r32 << bits) | shift_in) & 0xFF
+    dd = np.where(subtract.astype(bool), (~d.astype(I32)) & 0xFF, d)
+    t = shifted + dd + carry
+    out_bits = (r32 >> (8 - bits)).astype(U8)
+    if top:
+        if bits == 1:
+            sign = ((t >> 8) ^ (r32 >> 7) ^ subtract) & 1
+        else:
+            sign = (t >> 7) & 1
+        return _u8(t), (1 - sign).astype(U8), out_bits
+    return _u8(t), (t >> 8).astype(U8), out_bits
+
+
+def sqrtstep(rem: np.ndarray, shift_in: np.ndarray, root: np.ndarray, root_below: np.ndarray,
+             carry: np.ndarray, subtract: np.ndarray, *, low: bool = False, top: bool = False
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One byte of a non-restoring square-root step.
+
+    Shifts the remainder byte left two places (``shift_in``: the two bits
+    entering from below) and adds or subtracts one byte of the trial value
+    ``4*Q + 1`` (subtract) / ``4*Q + 3`` (add).  The ALU forms the trial byte
+    from the root byte ``root`` and the top two bits of ``root_below`` (for
+    the ``low`` byte: the constant 01 / 11), so only the remainder byte and the
+    root byte are read: the same memory traffic as ``divstep``, the same cost.
+    With ``top=True`` the carry out is replaced by the non-negative flag
+    (bit 7 of the result; the caller keeps a spare top bit in the remainder).
+    Returns (result byte, carry out or flag, the two bits shifted out).
+    """
+    _charge("divstep", _COST["divstep"])
+    r32 = rem.astype(I32)
+    shifted = ((r32 << 2) | shift_in) & 0xFF
+    if low:
+        below = np.where(subtract.astype(bool), 1, 3).astype(I32)
+    else:
+        below = root_below.astype(I32) >> 6
+    trial = ((root.astype(I32) << 2) | below) & 0xFF
+    dd = np.where(subtract.astype(bool), (~trial) & 0xFF, trial)
+    t = shifted + dd + carry
+    out_bits = (r32 >> 6).astype(U8)
+    if top:
+        return _u8(t), (1 - ((t >> 7) & 1)).astype(U8), out_bits
+    return _u8(t), (t >> 8).astype(U8), out_bits

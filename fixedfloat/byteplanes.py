@@ -1,0 +1,59 @@
+"""Raw integers <-> byte planes (the PE memory layout of a multi-byte number).
+
+A number of ``nbytes`` bytes is a list of ``nbytes`` uint8 arrays, least
+significant first, one element per lane.  Loading a value into pixel memory
+and reading it back is what the host does between operations; it costs no
+PE cycles here (the cost of operations starts with their operands in pixel
+memory, as in Table 2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def to_planes(raw: np.ndarray, nbytes: int) -> list[np.ndarray]:
+    """Two's-complement bytes of ``raw`` (any integer dtype, or object)."""
+    flat = np.asarray(raw).reshape(-1)
+    if flat.dtype == object:
+        return [np.array([(int(v) >> (8 * i)) & 0xFF for v in flat], dtype=np.uint8)
+                for i in range(nbytes)]
+    u = flat.astype(np.int64).view(np.uint64) if flat.dtype != np.uint64 else flat
+    planes = []
+    for i in range(nbytes):
+        if i < 8:
+            planes.append(((u >> np.uint64(8 * i)) & np.uint64(0xFF)).astype(np.uint8))
+        else:  # sign extension of an int64 beyond 64 bits
+            top = (flat.astype(np.int64) < 0) if flat.dtype != np.uint64 else np.zeros(len(flat), bool)
+            planes.append(np.where(top, 0xFF, 0).astype(np.uint8))
+    return planes
+
+
+def from_planes(planes: list[np.ndarray], signed: bool) -> np.ndarray:
+    """Integers from byte planes: int64 if they fit, else uint64 (unsigned 64
+    bits) or object (wider)."""
+    n = len(planes)
+    lanes = planes[0].shape[0] if n else 0
+    if n <= 8 and not (n == 8 and not signed):
+        acc = np.zeros(lanes, dtype=np.uint64)
+        for i, p in enumerate(planes):
+            acc |= p.astype(np.uint64) << np.uint64(8 * i)
+        if n == 8:
+            return acc.view(np.int64)
+        v = acc.astype(np.int64)
+        if signed and n:
+            bits = 8 * n
+            v = np.where(v >= (1 << (bits - 1)), v - (1 << bits), v)
+        return v
+    if n == 8:  # unsigned 64-bit
+        acc = np.zeros(lanes, dtype=np.uint64)
+        for i, p in enumerate(planes):
+            acc |= p.astype(np.uint64) << np.uint64(8 * i)
+        return acc
+    out = np.zeros(lanes, dtype=object)
+    for i, p in enumerate(planes):
+        out = out + (p.astype(object) << (8 * i))
+    if signed:
+        bits = 8 * n
+        out = np.array([v - (1 << bits) if v >= (1 << (bits - 1)) else v for v in out], dtype=object)
+    return out

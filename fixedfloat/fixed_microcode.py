@@ -1,0 +1,320 @@
+"""The microcode engine for fixed point: every op a program of ALU micro-ops.
+
+Same signatures and results as ``fixed_fast`` (raw integer arrays in, raw
+integers of the chosen result format out), computed from byte planes with
+``fixedfloat.words`` so that every cycle is charged from the cost table.
+The programs depend only on formats and modes, never on lane values.
+
+Ring operations (+, -, *, negation) compute only the bytes the result format
+keeps: modulo ``256**n`` arithmetic gives the low bytes exactly, so a 16-bit
+add into a 16-bit destination touches two bytes (7 cycles, Table 2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import alu
+from . import words as W
+from .fixed_format import FixedFormat, bits_for
+from .fixed_fast import to_raw
+
+Word = W.Word
+
+
+class Exact:
+    """What a program knows about a word's value: raw range at an exponent."""
+
+    __slots__ = ("lo", "hi", "exp")
+
+    def __init__(self, lo: int, hi: int, exp: int):
+        self.lo, self.hi, self.exp = lo, hi, exp
+
+    @classmethod
+    def of(cls, f: FixedFormat) -> "Exact":
+        return cls(f.min_raw, f.max_raw, f.exp)
+
+    @classmethod
+    def modular(cls, nbytes: int, exp: int) -> "Exact":
+        """Nothing known but the bytes (a value computed modulo 256**n)."""
+        return cls(-(1 << (8 * nbytes - 1)), (1 << (8 * nbytes - 1)) - 1, exp)
+
+    @property
+    def signed(self) -> bool:
+        return self.lo < 0
+
+    @property
+    def nbytes(self) -> int:
+        return (bits_for(self.lo, self.hi, self.signed) + 7) // 8
+
+
+def load(raw: np.ndarray, f: FixedFormat) -> Word:
+    return W.load(raw, f.nbytes, f.signed)
+
+
+def store(w: Word, f: FixedFormat) -> np.ndarray:
+    return to_raw(W.value(Word(w.b, f.signed)), f)
+
+
+def _nbytes_for(out: FixedFormat, exp: int) -> int:
+    """Bytes of a value at exponent ``exp`` reaching up to ``out``'s top bit."""
+    return max(1, (out.size + max(exp - out.exp, 0) + 7) // 8)
+
+
+def _wrap_top(w: Word, out: FixedFormat, k: W.Consts) -> Word:
+    """Keep ``out.size`` bits: re-extend the top byte from bit ``size - 1``."""
+    w = W.extend(w, out.nbytes, k)
+    r = out.size % 8
+    if r:
+        top = w.b[-1]
+        if out.signed:
+            t = alu.funnel(top, k(0), r)                    # top << (8 - r)
+            top = alu.funnel(alu.sign(t), t, 8 - r)         # arithmetic >> (8 - r)
+        else:
+            top = alu.and_(top, k((1 << r) - 1))
+        w = Word(w.b[:-1] + [top], out.signed)
+    return Word(w.b, out.signed)
+
+
+def _round_increment(x: Word, s: int, floor_lsb: np.ndarray, signed: bool, mode: str,
+                     k: W.Consts) -> np.ndarray | None:
+    """The flag that rounds ``floor(x / 2**s)`` to ``mode`` (None: never)."""
+    if mode == "down":
+        return None
+    lanes = x.lanes
+    g = alu.flag_from(W.shr(x, s - 1, 1, k).b[0])                  # guard: bit s-1
+    nlow = s - 1                                                   # sticky: bits below it
+    if nlow > 0:
+        q, r = divmod(nlow, 8)
+        low = list(x.b[:q])
+        if r:
+            low.append(alu.and_(W.extend(x, q + 1, k).b[q], k((1 << r) - 1)))
+        sticky = W.nonzero(Word(low, False), k)
+    else:
+        sticky = alu.flag_const(0, lanes)
+    neg = W.negative(x) if signed else alu.flag_const(0, lanes)
+    if mode == "up":
+        return alu.flag_or(g, sticky)
+    if mode == "zero":
+        return alu.flag_and(neg, alu.flag_or(g, sticky))
+    if mode == "half_up":
+        return g
+    if mode == "half_even":
+        return alu.flag_and(g, alu.flag_or(sticky, alu.flag_from(floor_lsb)))
+    if mode == "half_away":
+        return alu.flag_and(g, alu.flag_or(sticky, alu.flag_not(neg)))
+    raise ValueError(f"unknown rounding mode {mode!r}")
+
+
+def cast_word(x: Word, xe: Exact, out: FixedFormat, rounding: str, overflow: str,
+              k: W.Consts) -> Word:
+    """The value of ``x`` (known range ``xe``) in format ``out``."""
+    s = xe.exp - out.exp
+    if s <= 0:
+        lo, hi = xe.lo << -s, xe.hi << -s
+        nb = (bits_for(lo, hi, lo < 0) + 7) // 8
+        if overflow == "wrap":
+            nb = min(nb, out.nbytes)
+        v = Word(W.shl(Word(x.b, xe.signed), -s, nb, k).b, lo < 0)
+    else:
+        may_inc = rounding != "down"
+        lo, hi = xe.lo >> s, (xe.hi >> s) + (1 if may_inc else 0)
+        nb = (bits_for(lo, hi, lo < 0) + 7) // 8
+        if overflow == "wrap":
+            nb = min(nb, out.nbytes)
+        v = W.shr(Word(x.b, xe.signed), s, nb, k)
+        inc = _round_increment(Word(x.b, xe.signed), s, v.b[0], xe.signed, rounding, k)
+        if inc is not None:
+            c, out_b = inc, []
+            for byte in v.b:
+                byte, c = alu.add(byte, k(0), c)
+                out_b.append(byte)
+            v = Word(out_b, lo < 0)
+        v = Word(v.b, lo < 0)
+    if out.min_raw <= lo and hi <= out.max_raw and v.nbytes >= 1:
+        return Word(W.extend(v, out.nbytes, k).b, out.signed)
+    if overflow == "wrap":
+        return _wrap_top(v, out, k)
+    nb = v.nbytes + 1
+    kept = W.extend(v, out.nbytes, k)
+    result = kept
+    if hi > out.max_raw:
+        over = W.negative(W.sub(W.const_word(out.max_raw, nb, k), v, nb, k))
+        result = W.select(over, W.const_word(out.max_raw, out.nbytes, k), result, out.nbytes, k)
+    if lo < out.min_raw:
+        under = W.negative(W.sub(v, W.const_word(out.min_raw, nb, k), nb, k))
+        result = W.select(under, W.const_word(out.min_raw, out.nbytes, k), result, out.nbytes, k)
+    return Word(result.b, out.signed)
+
+
+# ---------------------------------------------------------------- operations
+
+def cast(a, fa: FixedFormat, out: FixedFormat, rounding: str, overflow: str):
+    k = W.Consts(a.shape[0])
+    return store(cast_word(load(a, fa), Exact.of(fa), out, rounding, overflow, k), out)
+
+
+def add(a, fa, b, fb, out, sign=1):
+    k = W.Consts(a.shape[0])
+    e = max(fa.exp, fb.exp)
+    ea, eb = Exact.of(fa), Exact.of(fb)
+    sa, sb = e - fa.exp, e - fb.exp
+    if sign > 0:
+        lo, hi = (ea.lo << sa) + (eb.lo << sb), (ea.hi << sa) + (eb.hi << sb)
+    else:
+        lo, hi = (ea.lo << sa) - (eb.hi << sb), (ea.hi << sa) - (eb.lo << sb)
+    exact = Exact(lo, hi, e)
+    nb = min(exact.nbytes, _nbytes_for(out, e))
+    if nb < exact.nbytes:
+        exact = Exact.modular(nb, e)
+    x = W.shl(load(a, fa), sa, nb, k)
+    y = W.shl(load(b, fb), sb, nb, k)
+    z = (W.add if sign > 0 else W.sub)(x, y, nb, k, signed=exact.signed)
+    return store(cast_word(z, exact, out, "down", "wrap", k), out)
+
+
+def neg(a, fa, out):
+    zero = np.zeros_like(a)
+    return add(zero, FixedFormat(1, fa.exp, False), a, fa, out, sign=-1)
+
+
+def absolute(a, fa, out):
+    k = W.Consts(a.shape[0])
+    x = load(a, fa)
+    if fa.signed:
+        x = W.cond_neg(x, W.negative(x), fa.nbytes, k)
+    exact = Exact(0, max(fa.max_raw, -fa.min_raw), fa.exp)
+    return store(cast_word(Word(x.b, False), exact, out, "down", "wrap", k), out)
+
+
+def mul(a, fa, b, fb, out):
+    k = W.Consts(a.shape[0])
+    e = fa.exp + fb.exp
+    corners = [x * y for x in (fa.min_raw, fa.max_raw) for y in (fb.min_raw, fb.max_raw)]
+    exact = Exact(min(corners), max(corners), e)
+    nb = min(exact.nbytes, _nbytes_for(out, e))
+    if nb < exact.nbytes:
+        exact = Exact.modular(nb, e)
+    z = W.mul(load(a, fa), load(b, fb), nb, k)
+    return store(cast_word(Word(z.b, exact.signed), exact, out, "down", "wrap", k), out)
+
+
+def _magnitude(x: Word, signed: bool, k: W.Consts) -> tuple[Word, np.ndarray | None]:
+    """(|x| as an unsigned word of the same bytes, the sign flag or None)."""
+    if not signed:
+        return Word(x.b, False), None
+    s = W.negative(x)
+    return Word(W.cond_neg(x, s, x.nbytes, k).b, False), s
+
+
+def div(a, fa, b, fb, out):
+    k = W.Consts(a.shape[0])
+    s = out.exp - fa.exp + fb.exp
+    A, sa = _magnitude(load(a, fa), fa.signed, k)
+    B, sb = _magnitude(load(b, fb), fb.signed, k)
+    if s >= 0:
+        num = W.shl(A, s, (fa.size + s + 7) // 8, k)
+        den = B
+    else:
+        num = A
+        den = W.shl(B, -s, (fb.size - s + 7) // 8, k)
+    num, den = Word(num.b, False), Word(den.b, False)
+    q, _ = W.udivmod(num, den, k)
+    qmax = (1 << (8 * q.nbytes)) - 1
+    if sa is not None or sb is not None:
+        sign = sa if sb is None else (sb if sa is None else alu.flag_or(
+            alu.flag_and(sa, alu.flag_not(sb)), alu.flag_and(sb, alu.flag_not(sa))))
+        nb = max(q.nbytes, out.nbytes)
+        q = W.cond_neg(q, sign, nb, k)
+        qe = Exact.modular(nb, out.exp)
+    else:
+        qe = Exact(0, qmax, out.exp)
+    res = cast_word(q, qe, out, "down", "wrap", k)
+    natural = not out.signed and num.nbytes <= den.nbytes and 8 * q.nbytes >= out.size
+    if not natural:
+        zero = alu.flag_not(W.nonzero(den, k))
+        if sa is None:
+            sat = W.const_word(out.max_raw, out.nbytes, k)
+        else:
+            sat = W.select(sa, W.const_word(out.min_raw, out.nbytes, k),
+                           W.const_word(out.max_raw, out.nbytes, k), out.nbytes, k)
+        res = W.select(zero, sat, res, out.nbytes, k)
+    return store(res, out)
+
+
+def mod(a, fa, b, fb, out):
+    k = W.Consts(a.shape[0])
+    e = max(fa.exp, fb.exp)
+    nbx = (fa.size + e - fa.exp + 7) // 8
+    nby = (fb.size + e - fb.exp + 7) // 8
+    x = W.shl(load(a, fa), e - fa.exp, nbx, k)
+    y = W.shl(load(b, fb), e - fb.exp, nby, k)
+    X, sx = _magnitude(x, fa.signed, k)
+    Y, sy = _magnitude(y, fb.signed, k)
+    _, r = W.udivmod(X, Y, k, want_remainder=True)
+    r = Word(r.b, False)
+    if sx is not None or sy is not None:
+        differ = sx if sy is None else (sy if sx is None else alu.flag_or(
+            alu.flag_and(sx, alu.flag_not(sy)), alu.flag_and(sy, alu.flag_not(sx))))
+        fix = alu.flag_and(differ, W.nonzero(r, k))
+        r = Word(W.select(fix, W.sub(Y, r, nby, k, signed=False), r, nby, k).b, False)
+        if sy is not None:
+            r = W.cond_neg(r, sy, nby + 1, k)
+    re = Exact(min(0, fb.min_raw << (e - fb.exp)), max(0, fb.max_raw << (e - fb.exp)), e)
+    res = cast_word(Word(r.b, re.signed), re, out, "down", "wrap", k)
+    zero = alu.flag_not(W.nonzero(Y, k))
+    res = W.select(zero, W.const_word(0, out.nbytes, k), res, out.nbytes, k)
+    return store(res, out)
+
+
+def sqrt(a, fa, out):
+    k = W.Consts(a.shape[0])
+    x = load(a, fa)
+    if fa.signed:
+        x = W.select(W.negative(x), W.const_word(0, fa.nbytes, k), x, fa.nbytes, k)
+    sh = 2 * out.exp - fa.exp
+    nb = (fa.size + sh + 7) // 8
+    x = Word(W.shl(Word(x.b, fa.signed), sh, nb, k).b, False)
+    r = W.usqrt(x, k)
+    return store(W.extend(r, out.nbytes, k), out)
+
+
+def _difference(a, fa, b, fb, k):
+    e = max(fa.exp, fb.exp)
+    sa, sb = e - fa.exp, e - fb.exp
+    lo = (fa.min_raw << sa) - (fb.max_raw << sb)
+    hi = (fa.max_raw << sa) - (fb.min_raw << sb)
+    nb = (bits_for(lo, hi, True) + 7) // 8
+    x = W.shl(load(a, fa), sa, nb, k)
+    y = W.shl(load(b, fb), sb, nb, k)
+    return W.sub(x, y, nb, k), x, y, e
+
+
+def compare(a, fa, b, fb):
+    """Sign of ``a - b`` as int8: the borrow chain of one exact subtract."""
+    k = W.Consts(a.shape[0])
+    d, _, _, _ = _difference(a, fa, b, fb, k)
+    lt = W.negative(d)
+    nz = W.nonzero(d, k)
+    return nz.astype(np.int8) - 2 * lt.astype(np.int8)
+
+
+def minmax(a, fa, b, fb, out, take_max):
+    k = W.Consts(a.shape[0])
+    d, _, _, e = _difference(a, fa, b, fb, k)
+    lt = W.negative(d)                                  # a < b
+    pick_b = lt if take_max else alu.flag_not(lt)       # max: b where a < b
+    x = W.shl(load(a, fa), e - fa.exp, out.nbytes, k)
+    y = W.shl(load(b, fb), e - fb.exp, out.nbytes, k)
+    if not take_max:
+        pick_b = alu.flag_and(pick_b, W.nonzero(d, k))  # min: b where a > b
+    return store(W.select(pick_b, y, x, out.nbytes, k), out)
+
+
+def shift(a, fa, n, left):
+    k = W.Consts(a.shape[0])
+    x = load(a, fa)
+    if left:
+        y = W.shl(x, n, fa.nbytes, k)
+        return store(_wrap_top(y, fa, k), fa)
+    return store(W.shr(x, n, fa.nbytes, k), fa)
