@@ -22,6 +22,7 @@ from .costs import MICRO_OP_CYCLES as _COST
 from .cycles import charge_micro as _charge
 
 U8 = np.uint8
+U16 = np.uint16
 I32 = np.int32
 
 
@@ -50,15 +51,19 @@ def flag_const(value: int, lanes: int) -> np.ndarray:
 def add(a: np.ndarray, b: np.ndarray, carry: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``a + b + carry`` -> (low byte, carry out)."""
     _charge("add", _COST["add"])
-    t = a.astype(I32) + b + carry
-    return _u8(t), (t >> 8).astype(U8)
+    t = a.astype(U16)
+    t += b
+    t += carry
+    return t.astype(U8), (t >> 8).astype(U8)
 
 
 def sub(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``a - b - borrow`` -> (low byte, borrow out: 1 if it went below 0)."""
     _charge("sub", _COST["sub"])
-    t = a.astype(I32) - b - borrow
-    return _u8(t), (t < 0).astype(U8)
+    t = a.astype(U16) + 0x100
+    t -= b
+    t -= borrow
+    return t.astype(U8), (t < 0x100).astype(U8)
 
 
 def compare(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> np.ndarray:

@@ -18,14 +18,14 @@ def to_planes(raw: np.ndarray, nbytes: int) -> list[np.ndarray]:
     if flat.dtype == object:
         return [np.array([(int(v) >> (8 * i)) & 0xFF for v in flat], dtype=np.uint8)
                 for i in range(nbytes)]
-    u = flat.astype(np.int64).view(np.uint64) if flat.dtype != np.uint64 else flat
-    planes = []
-    for i in range(nbytes):
-        if i < 8:
-            planes.append(((u >> np.uint64(8 * i)) & np.uint64(0xFF)).astype(np.uint8))
-        else:  # sign extension of an int64 beyond 64 bits
-            top = (flat.astype(np.int64) < 0) if flat.dtype != np.uint64 else np.zeros(len(flat), bool)
-            planes.append(np.where(top, 0xFF, 0).astype(np.uint8))
+    as64 = np.ascontiguousarray(flat.astype(np.uint64 if flat.dtype == np.uint64 else np.int64,
+                                            copy=False))
+    b = as64.view(np.uint8).reshape(-1, 8)           # little-endian bytes of each lane
+    planes = [b[:, i].copy() for i in range(min(nbytes, 8))]
+    if nbytes > 8:
+        ext = np.where(as64.view(np.int64) < 0, 0xFF, 0).astype(np.uint8) \
+            if flat.dtype != np.uint64 else np.zeros(len(flat), np.uint8)
+        planes += [ext.copy() for _ in range(nbytes - 8)]
     return planes
 
 
@@ -34,22 +34,23 @@ def from_planes(planes: list[np.ndarray], signed: bool) -> np.ndarray:
     bits) or object (wider)."""
     n = len(planes)
     lanes = planes[0].shape[0] if n else 0
-    if n <= 8 and not (n == 8 and not signed):
+    if n in (1, 2, 4, 8) and not (n == 8 and not signed):
+        packed = np.empty((lanes, n), dtype=np.uint8)
+        for i, p in enumerate(planes):
+            packed[:, i] = p
+        native = np.dtype(f"<{'i' if signed else 'u'}{n}")
+        return packed.view(native).reshape(-1).astype(np.int64)
+    if n <= 8:
         acc = np.zeros(lanes, dtype=np.uint64)
         for i, p in enumerate(planes):
             acc |= p.astype(np.uint64) << np.uint64(8 * i)
-        if n == 8:
-            return acc.view(np.int64)
-        v = acc.astype(np.int64)
-        if signed and n:
-            bits = 8 * n
-            v = np.where(v >= (1 << (bits - 1)), v - (1 << bits), v)
+        if n == 8 and not signed:
+            return acc
+        v = acc.view(np.int64)
+        if signed and 0 < n < 8:
+            sh = np.int64(64 - 8 * n)
+            v = (v << sh) >> sh                      # sign-extend from bit 8n-1
         return v
-    if n == 8:  # unsigned 64-bit
-        acc = np.zeros(lanes, dtype=np.uint64)
-        for i, p in enumerate(planes):
-            acc |= p.astype(np.uint64) << np.uint64(8 * i)
-        return acc
     out = np.zeros(lanes, dtype=object)
     for i, p in enumerate(planes):
         out = out + (p.astype(object) << (8 * i))

@@ -269,12 +269,13 @@ def _pair(a, b):
 
 
 def _run(label, key, micro_fn, fast_fn, raws, fmts, out_fmt, shape):
-    flats = [np.ascontiguousarray(r).reshape(-1) for r in raws]
+    flats = [r.reshape(-1) for r in raws]
     dummies = lambda: [np.zeros(1, dtype=_raw_dtype(f)) for f in fmts]
     res = dispatch(label, key, micro_fn, fast_fn, flats, dummies)
     if out_fmt is None:
         return np.asarray(res).reshape(shape)
-    return Fixed(np.asarray(res).astype(_raw_dtype(out_fmt)).reshape(shape), out_fmt, _trusted=True)
+    return Fixed(np.asarray(res).astype(_raw_dtype(out_fmt), copy=False).reshape(shape), out_fmt,
+                 _trusted=True)
 
 
 def _out(out, default: FixedFormat) -> FixedFormat:
@@ -418,5 +419,5 @@ def cast(a, fmt: FixedFormat, rounding: str = FIXED_DEFAULT_ROUNDING,
     fa = a.fmt
     return _run("fixed.cast", (fa, fmt, rounding, overflow),
                 lambda x: micro.cast(x, fa, fmt, rounding, overflow),
-                lambda x: fast.cast(fast.wide(x, fa.size + 1), fa.exp, fa.size + 1, fmt, rounding, overflow),
+                lambda x: fast.cast(x, fa, fmt, rounding, overflow),
                 (a.raw,), (fa,), fmt, a.shape)

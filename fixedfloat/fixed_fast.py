@@ -28,22 +28,52 @@ def to_raw(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
     """Store exact in-range integers as the format's raw dtype."""
     if fmt.size == 64 and not fmt.signed:
         return np.asarray(v, dtype=object).astype(np.uint64)
-    return np.asarray(v).astype(np.int64)
+    return np.asarray(v).astype(np.int64, copy=False)
 
 
 def wrap(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
     """``v`` reduced modulo ``2**size`` into the format's range."""
     m = 1 << fmt.size
+    if v.dtype != object and fmt.size in (8, 16, 32):
+        native = np.dtype(f"{'i' if fmt.signed else 'u'}{fmt.size // 8}")
+        return v.astype(native).astype(np.int64)     # C casts truncate: a wrap
     if v.dtype != object and fmt.size <= _SAFE_BITS:
-        r = v & (m - 1)
         if fmt.signed:
-            r = np.where(r > fmt.max_raw, r - m, r)
-        return r
+            h = 1 << (fmt.size - 1)
+            return ((v + h) & (m - 1)) - h
+        return v & (m - 1)
     v = v.astype(object)
     r = v % m
     if fmt.signed:
         r = np.where(r > fmt.max_raw, r - m, r)
     return r
+
+
+def finish(v: np.ndarray, lo: int, hi: int, e: int, out: FixedFormat,
+           rounding: str = "down", overflow: str = "wrap") -> np.ndarray:
+    """Exact integers ``v`` at exponent ``e`` (known range ``[lo, hi]``) stored
+    in format ``out``: rescaled with ``rounding``, then wrapped or saturated
+    (skipped when the range already fits)."""
+    s = e - out.exp
+    if s > 0:
+        v = round_shift_right(v, s, rounding)
+        lo, hi = lo >> s, (hi >> s) + (0 if rounding == "down" else 1)
+    elif s < 0:
+        lo, hi = lo << -s, hi << -s
+        if v.dtype != object and not (-(1 << 62) <= lo and hi < (1 << 62)):
+            v = v.astype(object)
+        v = v * (1 << -s)
+    if not (out.min_raw <= lo and hi <= out.max_raw):
+        v = wrap(v, out) if overflow == "wrap" else saturate(v, out)
+    return to_raw(v, out)
+
+
+def ints(raw: np.ndarray, lo: int, hi: int) -> np.ndarray:
+    """``raw`` as int64 if every value in ``[lo, hi]`` fits int64, else
+    Python ints."""
+    if -(1 << 63) <= lo and hi < (1 << 63) and raw.dtype != object:
+        return raw.astype(np.int64, copy=False)
+    return raw.astype(object)
 
 
 def saturate(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
@@ -63,12 +93,10 @@ def rescale(v: np.ndarray, e_in: int, e_out: int, mode: str, bits: int) -> np.nd
     return round_shift_right(wide(v, bits), s, mode)
 
 
-def cast(v: np.ndarray, e_in: int, bits: int, out: FixedFormat, rounding: str,
-         overflow: str) -> np.ndarray:
-    """The exact value ``v * 2**-e_in`` (``bits`` wide) in format ``out``."""
-    r = rescale(v, e_in, out.exp, rounding, bits)
-    r = wrap(r, out) if overflow == "wrap" else saturate(r, out)
-    return to_raw(r, out)
+def cast(a, fa: FixedFormat, out: FixedFormat, rounding: str, overflow: str) -> np.ndarray:
+    """Raw ``a`` of format ``fa`` in format ``out``."""
+    return finish(ints(a, fa.min_raw, fa.max_raw), fa.min_raw, fa.max_raw, fa.exp, out,
+                  rounding, overflow)
 
 
 def _bits(f: FixedFormat) -> int:
@@ -82,24 +110,36 @@ def align(raw: np.ndarray, f: FixedFormat, e: int) -> np.ndarray:
 
 def add(a, fa, b, fb, out, sign=1):
     e = max(fa.exp, fb.exp)
-    bits = max(fa.size - fa.exp, fb.size - fb.exp) + e + 2
-    x = wide(align(a, fa, e), bits)
-    y = wide(align(b, fb, e), bits)
-    return cast(x + y if sign > 0 else x - y, e, bits, out, "down", "wrap")
+    sa, sb = e - fa.exp, e - fb.exp
+    if sign > 0:
+        lo, hi = (fa.min_raw << sa) + (fb.min_raw << sb), (fa.max_raw << sa) + (fb.max_raw << sb)
+    else:
+        lo, hi = (fa.min_raw << sa) - (fb.max_raw << sb), (fa.max_raw << sa) - (fb.min_raw << sb)
+    wlo = min(lo, fa.min_raw << sa, fb.min_raw << sb, -(fb.max_raw << sb))
+    whi = max(hi, fa.max_raw << sa, fb.max_raw << sb, -(fb.min_raw << sb))
+    x = ints(a, wlo, whi)
+    y = ints(b, wlo, whi)
+    if sa:
+        x = x * (1 << sa)
+    if sb:
+        y = y * (1 << sb)
+    return finish(x + y if sign > 0 else x - y, lo, hi, e, out)
 
 
 def neg(a, fa, out):
-    return cast(-wide(a, _bits(fa)), fa.exp, _bits(fa) + 1, out, "down", "wrap")
+    return finish(-ints(a, -fa.max_raw, -fa.min_raw), -fa.max_raw, -fa.min_raw, fa.exp, out)
 
 
 def absolute(a, fa, out):
-    x = wide(a, _bits(fa))
-    return cast(np.where(x < 0, -x, x), fa.exp, _bits(fa) + 1, out, "down", "wrap")
+    x = ints(a, -fa.max_raw, -fa.min_raw)
+    return finish(np.abs(x) if x.dtype != object else np.where(x < 0, -x, x),
+                  0, max(fa.max_raw, -fa.min_raw), fa.exp, out)
 
 
 def mul(a, fa, b, fb, out):
-    bits = fa.size + fb.size + 1
-    return cast(wide(a, bits) * wide(b, bits), fa.exp + fb.exp, bits, out, "down", "wrap")
+    corners = [x * y for x in (fa.min_raw, fa.max_raw) for y in (fb.min_raw, fb.max_raw)]
+    lo, hi = min(corners), max(corners)
+    return finish(ints(a, lo, hi) * ints(b, lo, hi), lo, hi, fa.exp + fb.exp, out)
 
 
 def div(a, fa, b, fb, out):
@@ -135,7 +175,9 @@ def mod(a, fa, b, fb, out):
     zero = y == 0
     r = x % np.where(zero, 1, y)          # numpy/Python % takes the sign of the divisor
     r = np.where(zero, 0, r)
-    return cast(r, e, bits, out, "down", "wrap")
+    lo = min(0, fb.min_raw << (e - fb.exp))
+    hi = max(0, fb.max_raw << (e - fb.exp))
+    return finish(r, lo, hi, e, out)
 
 
 def sqrt(a, fa, out):

@@ -38,6 +38,7 @@ overflows.  Narrowing otherwise happens only through ``cast``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 MAX_BITS = 64
 
@@ -86,6 +87,7 @@ class FixedFormat:
         return f"FixedFormat({self.size}, {self.exp}{s})"
 
 
+@lru_cache(maxsize=4096)
 def bits_for(lo: int, hi: int, signed: bool) -> int:
     """Smallest size holding every integer in ``[lo, hi]`` (at least 1)."""
     if signed:
@@ -98,6 +100,7 @@ def bits_for(lo: int, hi: int, signed: bool) -> int:
     return max(1, hi.bit_length())
 
 
+@lru_cache(maxsize=4096)
 def format_for_range(lo: int, hi: int, exp: int) -> FixedFormat:
     """The format at exponent ``exp`` holding raw range ``[lo, hi]``: signed
     iff ``lo < 0``, capped at 64 bits by dropping low bits (see module doc)."""
@@ -121,42 +124,50 @@ def _range_at(f: FixedFormat, exp: int) -> tuple[int, int]:
     return f.min_raw << s, f.max_raw << s
 
 
+@lru_cache(maxsize=4096)
 def add_format(a: FixedFormat, b: FixedFormat) -> FixedFormat:
     e = max(a.exp, b.exp)
     (alo, ahi), (blo, bhi) = _range_at(a, e), _range_at(b, e)
     return format_for_range(alo + blo, ahi + bhi, e)
 
 
+@lru_cache(maxsize=4096)
 def sub_format(a: FixedFormat, b: FixedFormat) -> FixedFormat:
     e = max(a.exp, b.exp)
     (alo, ahi), (blo, bhi) = _range_at(a, e), _range_at(b, e)
     return format_for_range(alo - bhi, ahi - blo, e)
 
 
+@lru_cache(maxsize=4096)
 def neg_format(a: FixedFormat) -> FixedFormat:
     return format_for_range(-a.max_raw, -a.min_raw, a.exp)
 
 
+@lru_cache(maxsize=4096)
 def abs_format(a: FixedFormat) -> FixedFormat:
     return format_for_range(0, max(a.max_raw, -a.min_raw), a.exp)
 
 
+@lru_cache(maxsize=4096)
 def minmax_format(a: FixedFormat, b: FixedFormat) -> FixedFormat:
     e = max(a.exp, b.exp)
     (alo, ahi), (blo, bhi) = _range_at(a, e), _range_at(b, e)
     return format_for_range(min(alo, blo), max(ahi, bhi), e)
 
 
+@lru_cache(maxsize=4096)
 def mul_format(a: FixedFormat, b: FixedFormat) -> FixedFormat:
     return _cap(a.size + b.size, a.exp + b.exp, a.signed or b.signed)
 
 
+@lru_cache(maxsize=4096)
 def div_format(a: FixedFormat, b: FixedFormat) -> FixedFormat:
     signed = a.signed or b.signed
     extra = 1 if (signed and not a.signed) else 0
     return FixedFormat(min(a.size + extra, MAX_BITS), a.exp, signed)
 
 
+@lru_cache(maxsize=4096)
 def mod_format(a: FixedFormat, b: FixedFormat) -> FixedFormat:
     e = max(a.exp, b.exp)
     return _cap(b.size + (e - b.exp), e, b.signed)
@@ -167,6 +178,7 @@ def sqrt_input_exp(a: FixedFormat) -> int:
     return a.exp + (a.exp % 2)
 
 
+@lru_cache(maxsize=4096)
 def sqrt_format(a: FixedFormat) -> FixedFormat:
     e = sqrt_input_exp(a)
     m = (a.size - (1 if a.signed else 0)) + (e - a.exp)

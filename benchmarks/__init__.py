@@ -1,0 +1,1 @@
+"""Wall-clock benchmarks (``make bench``); never run by the test suite."""

@@ -1,0 +1,104 @@
+"""Table 2: fixed- and floating-point operation times on the 128x64 array.
+
+Each of our entries is the cycle count of one operation from the cost table
+(``fixedfloat.costs``), converted to microseconds at ``CLOCK_HZ``; a SIMD
+operation costs the same for every lane count, so one lane suffices to count.
+
+What "16-bit add" etc. means here (the paper does not say; our reading):
+
+* ``+``    ``unsigned fixed<n,0> + unsigned fixed<n,0>`` into an n-bit result
+           (wrapping), as pfman's top-down width pass emits for an n-bit
+           destination;
+* ``*``    the full product ``fixed<n,0> * fixed<n,0> -> fixed<2n,0>``
+           (the seed's rule: sizes add);
+* ``/``    ``fixed<n,0> / fixed<n,0> -> fixed<n,0>`` (truncating divider);
+* ``sqrt`` ``fixed<n,0> -> fixed<n/2,0>``.
+
+Operands are unsigned; the cycles of the signed versions are shown beside
+them (``cycles_signed``): signed division pays for magnitudes and the
+quotient's sign, the other operations cost the same or nearly.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import fixedfloat as ff
+from fixedfloat import Fixed, FixedFormat
+
+from .paper import TABLE2_US
+
+FIXED_OPS = ("+", "*", "/", "sqrt")
+
+
+def _fixed_cycles(op: str, bits: int, signed: bool) -> int:
+    f = FixedFormat(bits, 0, signed)
+    x = Fixed.from_raw(np.array([3]), f)
+    y = Fixed.from_raw(np.array([2]), f)
+    with ff.count_cycles() as c:
+        if op == "+":
+            ff.add(x, y, out=f)
+        elif op == "*":
+            ff.mul(x, y)
+        elif op == "/":
+            ff.div(x, y)
+        else:
+            ff.sqrt(x)
+    return c.cycles
+
+
+def _float_rows() -> list[dict]:
+    """float32 rows from the floating-point library, when it is present."""
+    try:
+        from fixedfloat.floating import table2_float_rows
+    except ImportError:
+        return []
+    return [dict(r) for r in table2_float_rows()]
+
+
+def _noise_rows() -> list[dict]:
+    try:
+        from mathlib.noise import table2_noise_rows
+    except ImportError:
+        return []
+    return [dict(r) for r in table2_noise_rows()]
+
+
+def rows() -> list[dict]:
+    out = []
+    for bits in (16, 32):
+        for op in FIXED_OPS:
+            cyc = _fixed_cycles(op, bits, False)
+            out.append({"op": op, "type": f"fixed{bits}", "cycles": cyc,
+                        "cycles_signed": _fixed_cycles(op, bits, True)})
+    out += _float_rows() + _noise_rows()
+    for r in out:
+        r["us"] = ff.cycles_to_us(r["cycles"])
+        r["paper_us"] = TABLE2_US.get((r["op"], r["type"]))
+        r["ratio"] = (r["us"] / r["paper_us"]) if r["paper_us"] else None
+    return out
+
+
+def report() -> dict:
+    return {"clock_hz": ff.CLOCK_HZ, "calibrated": list(ff.costs.CALIBRATED), "rows": rows()}
+
+
+def markdown(data: dict) -> str:
+    lines = [
+        "# Table 2: operation times on the 128x64 SIMD array",
+        "",
+        f"Clock {data['clock_hz'] / 1e6:g} MHz (assumed). Calibrated cost-table constants: "
+        f"{', '.join(data['calibrated'])} (on the 16-bit fixed multiply row); every other "
+        "entry is a prediction of the cost table.",
+        "",
+        "| op | type | our cycles | our us | paper us | ours / paper | signed cycles |",
+        "|---|---|---:|---:|---:|---:|---:|",
+    ]
+    for r in data["rows"]:
+        paper = f"{r['paper_us']:.2f}" if r["paper_us"] is not None else "-"
+        ratio = f"{r['ratio']:.2f}" if r["ratio"] is not None else "-"
+        signed = str(r.get("cycles_signed", "-"))
+        lines.append(f"| {r['op']} | {r['type']} | {r['cycles']} | {r['us']:.2f} | {paper} | "
+                     f"{ratio} | {signed} |")
+    lines += ["", "Operand conventions: see `reports/table2.py`."]
+    return "\n".join(lines) + "\n"
