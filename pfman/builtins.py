@@ -1,0 +1,110 @@
+"""Built-in function signatures known to the checker.
+
+Contract: `BUILTINS` maps a name to a `Builtin` with one or more `Overload`s.
+The checker picks the first overload whose parameter kinds accept the
+arguments.  Later issues implement these functions (mathlib for the math,
+the back end for the shading models); this module only states their types.
+
+Parameter kinds:
+  "float"  numeric scalar (a fixed-point argument is converted to float)
+  "num"    numeric scalar or array; all "num" arguments of a call must have the
+           same shape or be scalars (componentwise, scalars broadcast)
+  "triple" a 3-element numeric array (color, point, vector, normal, float[3]...)
+  "string" a string (texture or coordinate-space name)
+Result kinds:
+  "float", "color", "point", "vector", "normal"  fixed result types
+  "same"       the unified type of the "num" arguments; fixed-point is kept and
+               its format comes from pfman.widths.builtin_info
+  "same_float" the unified shape of the "num" arguments, as float
+  "unit_arg0"  the type of argument 0 (a triple, its attribute kept) marked `unit`
+  "arg0"       the type of argument 0
+  "context"    float, or a 3-element array when the context asks for one
+               (`color noise(P)`, `color c = texture("x")`) -- RenderMan's rule
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class Overload:
+    params: tuple[str, ...]
+    result: str
+    variadic: bool = False   # the last parameter kind may repeat
+
+
+@dataclass(frozen=True)
+class Builtin:
+    name: str
+    overloads: tuple[Overload, ...]
+    always_varying: bool = False       # result differs per pixel even for uniform args
+    surface_only: bool = False         # contains an implicit loop over the lights
+    implicit_globals: tuple[str, ...] = ()   # standard parameters read implicitly
+    keeps_fixed: bool = False          # fixed-point arguments stay fixed (see widths)
+
+    def describe_overloads(self) -> str:
+        def one(overload: Overload) -> str:
+            params = list(overload.params)
+            if overload.variadic:
+                params.append("...")
+            return f"{self.name}({', '.join(params)})"
+        return ", ".join(one(o) for o in self.overloads)
+
+
+def _b(name, *overloads, **flags) -> Builtin:
+    return Builtin(name, tuple(Overload(*o) if isinstance(o, tuple) else o for o in overloads), **flags)
+
+
+_F1 = (("float",), "float")
+_F2 = (("float", "float"), "float")
+
+_TABLE = [
+    # math (seed 6.1.4; implemented in mathlib)
+    _b("sin", _F1), _b("cos", _F1), _b("tan", _F1),
+    _b("asin", _F1), _b("acos", _F1),
+    _b("atan", _F1, _F2), _b("atan2", _F2),
+    _b("exp", _F1), _b("exp2", _F1),
+    _b("log", _F1, _F2), _b("log2", _F1),
+    _b("pow", _F2), _b("sqrt", _F1),
+    _b("radians", _F1), _b("degrees", _F1),
+    # generic numeric, fixed-point preserving
+    _b("abs", (("num",), "same"), keeps_fixed=True),
+    _b("sign", (("num",), "same"), keeps_fixed=True),
+    _b("floor", (("num",), "same"), keeps_fixed=True),
+    _b("ceil", (("num",), "same"), keeps_fixed=True),
+    _b("mod", (("num", "num"), "same"), keeps_fixed=True),
+    _b("min", Overload(("num", "num"), "same", variadic=True), keeps_fixed=True),
+    _b("max", Overload(("num", "num"), "same", variadic=True), keeps_fixed=True),
+    _b("clamp", (("num", "num", "num"), "same"), keeps_fixed=True),
+    _b("mix", (("num", "num", "float"), "same_float"), (("num", "num", "num"), "same_float")),
+    _b("step", (("float", "float"), "float")),
+    _b("smoothstep", (("float", "float", "float"), "float")),
+    # noise, 1-3 D (a point counts as 3 D)
+    _b("noise", (("float",), "context"), (("float", "float"), "context"),
+       (("triple",), "context"), (("triple", "float"), "context")),
+    # geometry
+    _b("length", (("triple",), "float")),
+    _b("normalize", (("triple",), "unit_arg0")),
+    _b("distance", (("triple", "triple"), "float")),
+    _b("faceforward", (("triple", "triple"), "arg0"), (("triple", "triple", "triple"), "arg0")),
+    _b("reflect", (("triple", "triple"), "vector")),
+    _b("transform", (("string", "triple"), "point"), (("string", "string", "triple"), "point")),
+    _b("vtransform", (("string", "triple"), "vector"), (("string", "string", "triple"), "vector")),
+    _b("ntransform", (("string", "triple"), "normal"), (("string", "string", "triple"), "normal")),
+    _b("xcomp", (("triple",), "float")), _b("ycomp", (("triple",), "float")),
+    _b("zcomp", (("triple",), "float")), _b("comp", (("triple", "float"), "float")),
+    # shading models: each hides a loop over the lights (an implicit illuminance)
+    _b("ambient", ((), "color"), always_varying=True, surface_only=True, implicit_globals=("Cl",)),
+    _b("diffuse", (("triple",), "color"), always_varying=True, surface_only=True,
+       implicit_globals=("P", "L", "Cl")),
+    _b("specular", (("triple", "triple", "float"), "color"), always_varying=True, surface_only=True,
+       implicit_globals=("P", "L", "Cl")),
+    _b("phong", (("triple", "triple", "float"), "color"), always_varying=True, surface_only=True,
+       implicit_globals=("P", "L", "Cl")),
+    # texture(name), texture(name, s, t), texture(name, s1,t1, s2,t2, s3,t3, s4,t4)
+    _b("texture", (("string",), "context"), (("string", "float", "float"), "context"),
+       (("string",) + ("float",) * 8, "context"),
+       always_varying=True, implicit_globals=("s", "t")),
+]
+
+BUILTINS: dict[str, Builtin] = {builtin.name: builtin for builtin in _TABLE}

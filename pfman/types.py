@@ -1,0 +1,208 @@
+"""The pfman type model.
+
+Contract: a `Type` is immutable and hashable.  It has
+
+* `base`: a `Scalar` -- FLOAT, STRING, VOID, BOOL (result of comparisons and
+  logical operators; not a declarable type) or a `FixedFormat`
+  fixed<size,exp> (signed or unsigned; exp = number of fractional bits, may
+  be negative or larger than size; value = integer * 2**-exp);
+* `shape`: () for a scalar, (n,) for an array, (m, n) for an array of colors etc.;
+* `attribute`: None or one of TRANSFORM_ATTRIBUTES (how the value transforms
+  between coordinate spaces, seed section 3.1);
+* `unit`: the `unit` attribute (vector of length one, e.g. normalize's result).
+
+Uniform/varying is *not* part of `Type`: every checked expression carries a
+separate `uniform` flag (see checker.py), because the same type is used for both.
+
+RenderMan's color/point/vector/normal are 3-element float arrays with the
+attribute: color = float[3] (no attribute), point = transform_as_point float[3],
+vector = transform_as_vector float[3], normal = transform_as_normal float[3].
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from fractions import Fraction
+
+TRANSFORM_ATTRIBUTES = ("transform_as_point", "transform_as_vector",
+                        "transform_as_normal", "transform_as_texture")
+
+MAX_FIXED_SIZE = 64
+
+
+@dataclass(frozen=True)
+class NamedScalar:
+    name: str
+
+    def __str__(self) -> str:
+        return self.name
+
+
+FLOAT = NamedScalar("float")
+STRING = NamedScalar("string")
+VOID = NamedScalar("void")
+BOOL = NamedScalar("bool")
+
+
+@dataclass(frozen=True)
+class FixedFormat:
+    """fixed<size,exp>: an integer of `size` bits scaled by 2**-exp."""
+
+    size: int
+    exp: int
+    signed: bool = True
+
+    @property
+    def min_int(self) -> int:
+        return -(1 << (self.size - 1)) if self.signed else 0
+
+    @property
+    def max_int(self) -> int:
+        return (1 << (self.size - 1)) - 1 if self.signed else (1 << self.size) - 1
+
+    @property
+    def min_value(self) -> Fraction:
+        return Fraction(self.min_int) / Fraction(2) ** self.exp
+
+    @property
+    def max_value(self) -> Fraction:
+        return Fraction(self.max_int) / Fraction(2) ** self.exp
+
+    def holds(self, value: Fraction) -> bool:
+        """True if `value` is exactly representable."""
+        scaled = value * Fraction(2) ** self.exp
+        return scaled.denominator == 1 and self.min_int <= scaled <= self.max_int
+
+    def in_range(self, value: Fraction) -> bool:
+        """True if `value` lies within [min_value, max_value] (maybe rounded)."""
+        return self.min_value <= value <= self.max_value
+
+    def __str__(self) -> str:
+        prefix = "" if self.signed else "unsigned "
+        return f"{prefix}fixed<{self.size},{self.exp}>"
+
+
+Scalar = NamedScalar | FixedFormat
+
+
+@dataclass(frozen=True)
+class Type:
+    base: Scalar
+    shape: tuple[int, ...] = ()
+    attribute: str | None = None
+    unit: bool = False
+    # The RenderMan spelling the user wrote (color/point/vector/normal), for
+    # messages only: it takes no part in equality.
+    spelled: str | None = field(default=None, compare=False, hash=False)
+
+    # --- classification -------------------------------------------------
+    @property
+    def is_array(self) -> bool:
+        return bool(self.shape)
+
+    @property
+    def is_fixed(self) -> bool:
+        return isinstance(self.base, FixedFormat)
+
+    @property
+    def is_float(self) -> bool:
+        return self.base == FLOAT
+
+    @property
+    def is_numeric(self) -> bool:
+        return self.is_fixed or self.is_float
+
+    @property
+    def is_string(self) -> bool:
+        return self.base == STRING and not self.shape
+
+    @property
+    def is_void(self) -> bool:
+        return self.base == VOID
+
+    @property
+    def is_bool(self) -> bool:
+        return self.base == BOOL
+
+    @property
+    def is_triple(self) -> bool:
+        """A 3-element numeric array: what color/point/vector/normal are."""
+        return self.is_numeric and self.shape == (3,)
+
+    def element(self) -> "Type":
+        """The type of `x[i]` for an array `x`."""
+        inner = self.shape[1:]
+        return Type(self.base, inner, self.attribute if inner else None, False)
+
+    def with_base(self, base: Scalar) -> "Type":
+        return replace(self, base=base)
+
+    def scalar(self) -> "Type":
+        return Type(self.base)
+
+    def __str__(self) -> str:
+        words = []
+        if self.attribute:
+            words.append(self.attribute)
+        if self.unit:
+            words.append("unit")
+        words.append(str(self.base))
+        text = " ".join(words)
+        for n in self.shape:
+            text += f"[{n}]"
+        return text
+
+    def friendly(self) -> str:
+        """The RenderMan name when the user wrote one (`color`, `point`...), else the pfman spelling."""
+        if self.spelled and self.shape == (3,):
+            return self.spelled
+        return str(self)
+
+
+FLOAT_T = Type(FLOAT)
+STRING_T = Type(STRING)
+VOID_T = Type(VOID)
+BOOL_T = Type(BOOL)
+COLOR_T = Type(FLOAT, (3,), spelled="color")
+POINT_T = Type(FLOAT, (3,), "transform_as_point", spelled="point")
+VECTOR_T = Type(FLOAT, (3,), "transform_as_vector", spelled="vector")
+NORMAL_T = Type(FLOAT, (3,), "transform_as_normal", spelled="normal")
+
+RENDERMAN_TYPES = {"color": COLOR_T, "point": POINT_T, "vector": VECTOR_T, "normal": NORMAL_T}
+
+
+def smallest_format_for_range(lo: Fraction, hi: Fraction, exp: int) -> FixedFormat:
+    """Smallest fixed<size,exp> holding every multiple of 2**-exp in [lo, hi].
+
+    Unsigned when lo >= 0.  lo/hi are first rounded outward to the grid.
+    """
+    scale = Fraction(2) ** exp
+    lo_int = _floor(lo * scale)
+    hi_int = _ceil(hi * scale)
+    if lo_int >= 0:
+        size = max(1, hi_int.bit_length())
+        return FixedFormat(size, exp, signed=False)
+    size = 1
+    while -(1 << (size - 1)) > lo_int or (1 << (size - 1)) - 1 < hi_int:
+        size += 1
+    return FixedFormat(size, exp, signed=True)
+
+
+def smallest_format_for_value(value: Fraction) -> FixedFormat | None:
+    """Smallest format holding `value` exactly, with exp >= 0 (integers get exp 0).
+
+    None if the value needs more than 64 fractional bits (e.g. 0.1).
+    """
+    exp = 0
+    while (value * Fraction(2) ** exp).denominator != 1:
+        exp += 1
+        if exp > MAX_FIXED_SIZE:
+            return None
+    return smallest_format_for_range(value, value, exp)
+
+
+def _floor(x: Fraction) -> int:
+    return x.numerator // x.denominator
+
+
+def _ceil(x: Fraction) -> int:
+    return -((-x.numerator) // x.denominator)
