@@ -20,6 +20,8 @@ from .engine import ENGINES, current_engine, engine, set_engine
 from .fixed import (Fixed, absolute, add, cast, div, maximum, minimum, mod, mul, neg, shift,
                     sqrt, sub)
 from .fixed_format import FixedFormat
+from .floating import (BFLOAT16, FLOAT16, FLOAT32, FLOAT64, Float, FloatFormat, ceil, floor,
+                       flush_to_zero, fsqrt, rint, trunc)
 from .rounding import OVERFLOW_MODES, ROUNDING_MODES, current_rounding, rounding
 
 __all__ = [
@@ -27,5 +29,7 @@ __all__ = [
     "ENGINES", "current_engine", "engine", "set_engine",
     "Fixed", "FixedFormat", "absolute", "add", "cast", "div", "maximum", "minimum", "mod",
     "mul", "neg", "shift", "sqrt", "sub",
+    "Float", "FloatFormat", "FLOAT16", "BFLOAT16", "FLOAT32", "FLOAT64", "flush_to_zero",
+    "fsqrt", "floor", "ceil", "trunc", "rint",
     "OVERFLOW_MODES", "ROUNDING_MODES", "current_rounding", "rounding",
 ]

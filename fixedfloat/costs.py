@@ -59,6 +59,9 @@ MICRO_OP_CYCLES: dict[str, int] = {
     "divstep": 3,    # shift-in + add/subtract one remainder byte: 2 reads + 1 write
     "store": 1,      # write a byte held in the ALU (a multiply row's carry): 1 write
     "flag": 1,       # set/clear the carry flag, or load the enable flag: no memory
+    # -- placeholder (neither the rule nor the paper gives it) ---------------
+    "texture": 100,  # one texture-memory lookup per PE, issued by sim.isa.TextureLookup;
+                     # uncalibrated placeholder: the paper gives no lookup time
     # -- calibrated (see module docstring) ---------------------------------
     "mac": 12,       # acc + a*b + carry -> byte, carry; calibrated: 16-bit multiply = 50
 }

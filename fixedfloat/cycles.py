@@ -74,7 +74,7 @@ def count_cycles():
     try:
         yield counter
     finally:
-        _counters.remove(counter)
+        _counters[:] = [c for c in _counters if c is not counter]
 
 
 def charge_micro(name: str, cycles: int) -> None:

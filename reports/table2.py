@@ -53,7 +53,9 @@ def _float_rows() -> list[dict]:
         from fixedfloat.floating import table2_float_rows
     except ImportError:
         return []
-    return [dict(r) for r in table2_float_rows()]
+    cyc = table2_float_rows()
+    return [{"op": op, "type": "float32", "cycles": cyc[op]["ieee"], "cycles_ftz": cyc[op]["ftz"]}
+            for op in FIXED_OPS]
 
 
 def _noise_rows() -> list[dict]:
@@ -91,13 +93,13 @@ def markdown(data: dict) -> str:
         f"{', '.join(data['calibrated'])} (on the 16-bit fixed multiply row); every other "
         "entry is a prediction of the cost table.",
         "",
-        "| op | type | our cycles | our us | paper us | ours / paper | signed cycles |",
+        "| op | type | our cycles | our us | paper us | ours / paper | signed / flush-to-zero cycles |",
         "|---|---|---:|---:|---:|---:|---:|",
     ]
     for r in data["rows"]:
         paper = f"{r['paper_us']:.2f}" if r["paper_us"] is not None else "-"
         ratio = f"{r['ratio']:.2f}" if r["ratio"] is not None else "-"
-        signed = str(r.get("cycles_signed", "-"))
+        signed = str(r.get("cycles_signed", r.get("cycles_ftz", "-")))
         lines.append(f"| {r['op']} | {r['type']} | {r['cycles']} | {r['us']:.2f} | {paper} | "
                      f"{ratio} | {signed} |")
     lines += ["", "Operand conventions: see `reports/table2.py`."]

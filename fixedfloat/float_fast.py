@@ -1,0 +1,395 @@
+"""The fast floating-point engine: word-level numpy on encodings.
+
+Every function takes and returns 1-D ``uint64`` arrays of encodings of one
+``FloatFormat`` and computes the correctly rounded IEEE-754 result in the
+given rounding mode (``rounding.ROUNDING_MODES``), with the NaN rule of x86
+SSE: a NaN result is the first NaN operand with its quiet bit set; an
+invalid operation returns ``fmt.default_nan``.  ``ftz=True`` reads subnormal
+operands as signed zeros and replaces subnormal results by signed zeros.
+
+Which path computes what (``path_for``):
+
+* ``"native32"`` -- binary32, ``half_even``: numpy float32 itself (the CPU's
+  IEEE hardware; its NaN behaviour is the rule above, checked in tests).
+* ``"native64"`` -- binary64, ``half_even``: numpy float64 itself.
+* ``"f64"`` -- ``p <= 25`` and ``exp_bits <= 9``: the operation in float64,
+  then one rounding to the format.  Exact for ``half_even`` because float64
+  has ``53 >= 2p + 2`` bits, the condition under which double rounding of
+  + - * / sqrt is innocuous (Figueroa 1995), and every value and result of
+  such a format is a normal float64 (no overflow or underflow in float64).
+  For ``*`` it is exact in *every* mode: a product of two ``p <= 26``-bit
+  significands is exact in float64, so the final rounding is the only one.
+* ``"int"`` -- everything else: exact integer arithmetic on
+  (sign, integer significand, exponent) with a sticky bit, rounded once by
+  ``round_pack``.  int64 lanes when ``p <= 26`` (all intermediates < 2**58),
+  Python-int object lanes otherwise.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .float_format import FLOAT32, FLOAT64, FloatFormat
+
+U64 = np.uint64
+I64 = np.int64
+NEAREST = ("half_even", "half_away", "half_up")
+
+
+# -- integer helpers that work on int64 and on object (Python int) arrays ---
+def _int_dtype(fmt: FloatFormat):
+    return I64 if fmt.precision <= 26 else object
+
+
+def _asdt(x, dt):
+    if dt is object:
+        return np.array([int(v) for v in np.asarray(x).reshape(-1)], dtype=object)
+    return np.asarray(x).astype(dt)
+
+
+def _bitlen(x: np.ndarray) -> np.ndarray:
+    """Bit length of each non-negative element, as int64."""
+    if x.dtype == object:
+        return np.array([int(v).bit_length() for v in x], dtype=I64)
+    n = np.zeros(x.shape, I64)
+    v = x.copy()
+    for s in (32, 16, 8, 4, 2, 1):
+        big = (v >> s) > 0
+        n += np.where(big, s, 0)
+        v = np.where(big, v >> s, v)
+    return n + (v > 0)
+
+
+def _shl(x, s):
+    if x.dtype == object:
+        return np.array([int(a) << int(b) for a, b in zip(x, s)], dtype=object)
+    return x << s
+
+
+def _shr(x, s):
+    if x.dtype == object:
+        return np.array([int(a) >> int(b) for a, b in zip(x, s)], dtype=object)
+    return x >> s
+
+
+def _one_shl(s, dt):
+    if dt is object:
+        return np.array([1 << int(b) for b in s], dtype=object)
+    return np.left_shift(np.ones(s.shape, I64), s)
+
+
+# -- decode / encode ----------------------------------------------------------
+def decode(bits: np.ndarray, fmt: FloatFormat, dt=None):
+    """(sign 0/1 int64, sig integer (dtype dt), E int64, nan, inf) with value
+    ``(-1)**sign * sig * 2**E`` for finite encodings (zeros: sig 0)."""
+    dt = dt or _int_dtype(fmt)
+    m = fmt.man_bits
+    bits = bits.astype(U64)
+    sign = (bits >> U64(fmt.width - 1)).astype(I64)
+    ef = ((bits >> U64(m)) & U64(fmt.exp_mask)).astype(I64)
+    frac = (bits & U64((1 << m) - 1)).astype(I64)
+    sig = np.where(ef > 0, frac | (1 << m), frac)
+    E = np.maximum(ef, 1) - fmt.bias - m
+    nan = (ef == fmt.exp_mask) & (frac != 0)
+    inf = (ef == fmt.exp_mask) & (frac == 0)
+    return sign, _asdt(sig, dt), E.astype(I64), nan, inf
+
+
+def round_pack(sign, sig, E, sticky, fmt: FloatFormat, mode: str, ftz: bool = False) -> np.ndarray:
+    """Encode ``(-1)**sign * (sig + s) * 2**E`` rounded in ``mode``, where
+    ``sig >= 0`` is an integer and ``s`` is 0 if not ``sticky`` else some
+    value in (0, 1).  Handles subnormals, overflow (inf or the largest
+    finite, by mode) and exact zeros (signed ``sign``)."""
+    dt = object if sig.dtype == object else I64
+    m, p = fmt.man_bits, fmt.precision
+    sign = np.asarray(sign, I64)
+    E = np.asarray(E, I64)
+    sticky = np.asarray(sticky, bool)
+    L = _bitlen(sig)
+    qmin = fmt.emin - m
+    q = E + L - 1 - m if ftz else np.maximum(E + L - 1 - m, qmin)
+    shift = q - E
+    s = np.clip(shift, 0, L + 2)
+    left = np.maximum(-shift, 0)
+    sig = _shl(sig, left)
+    qv = _shr(sig, s)
+    rem = sig - _shl(qv, s)
+    half = np.where(s > 0, _one_shl(np.maximum(s - 1, 0), dt), 0)
+    if dt is object:
+        half = half.astype(object)
+    pos = s > 0
+    above = pos & ((rem > half) | ((rem == half) & sticky & (rem > 0)))
+    tie = pos & (rem == half) & (rem > 0) & ~sticky
+    inexact = (rem != 0) | sticky
+    neg = sign == 1
+    if mode == "zero":
+        inc = np.zeros(sign.shape, bool)
+    elif mode == "down":
+        inc = inexact & neg
+    elif mode == "up":
+        inc = inexact & ~neg
+    elif mode == "half_even":
+        inc = above | (tie & ((qv & 1) == 1))
+    elif mode == "half_away":
+        inc = above | tie
+    elif mode == "half_up":
+        inc = above | (tie & ~neg)
+    else:
+        raise ValueError(f"unknown rounding mode {mode!r}")
+    qv = qv + inc.astype(I64)
+    carry = qv >= (1 << p)
+    qv = np.where(carry, qv >> 1, qv)
+    q = q + carry
+    qv = qv.astype(I64)
+    ef = np.where(qv >= (1 << m), q - qmin + 1, 0)
+    frac = qv & ((1 << m) - 1)
+    over = ef >= fmt.exp_mask
+    to_inf = (np.full(sign.shape, mode in NEAREST) | ((mode == "up") & ~neg)
+              | ((mode == "down") & neg))
+    out = (ef.astype(U64) << U64(m)) | frac.astype(U64)
+    out = np.where(over, np.where(to_inf, U64(fmt.inf_bits), U64(fmt.max_bits)), out)
+    if ftz:
+        out = np.where((q < qmin) | (qv == 0), U64(0), out)
+    return out | (sign.astype(U64) << U64(fmt.width - 1))
+
+
+def _quiet(bits, fmt):
+    return bits | U64(fmt.quiet_bit)
+
+
+def _nan_rule(a, b, nan_a, nan_b, invalid, result, fmt):
+    """First NaN operand quieted; else default NaN where invalid; else result."""
+    out = np.where(invalid, U64(fmt.default_nan), result)
+    if b is not None:
+        out = np.where(nan_b, _quiet(b, fmt), out)
+    return np.where(nan_a, _quiet(a, fmt), out)
+
+
+def flush(bits: np.ndarray, fmt: FloatFormat) -> np.ndarray:
+    """Subnormal encodings -> signed zero (flush-to-zero / denormals-are-zero)."""
+    sub = ((bits >> U64(fmt.man_bits)) & U64(fmt.exp_mask)) == 0
+    return np.where(sub, bits & U64(fmt.sign_bit), bits)
+
+
+# -- paths --------------------------------------------------------------------
+def path_for(op: str, fmt: FloatFormat, mode: str, ftz: bool = False) -> str:
+    """Which computation path the fast engine takes (module docstring);
+    flush-to-zero never uses the native paths (their underflow differs)."""
+    if mode == "half_even" and fmt == FLOAT32 and not ftz:
+        return "native32"
+    if mode == "half_even" and fmt == FLOAT64 and not ftz:
+        return "native64"
+    if fmt.precision <= 25 and fmt.exp_bits <= 9 and (mode == "half_even" or op == "mul"):
+        return "f64"
+    return "int"
+
+
+def to_float64(bits: np.ndarray, fmt: FloatFormat) -> np.ndarray:
+    """Exact float64 value of each encoding (NaNs: some float64 NaN)."""
+    if fmt == FLOAT64:
+        return bits.astype(U64).view(np.float64)
+    sign, sig, E, nan, inf = decode(bits, fmt, I64)
+    v = np.ldexp(sig.astype(np.float64), E.astype(np.int32))
+    v = np.where(inf, np.inf, v)
+    v = np.where(nan, np.nan, v)
+    return np.where(sign == 1, -v, v)
+
+
+def from_float64(x: np.ndarray, fmt: FloatFormat, mode: str, ftz: bool = False) -> np.ndarray:
+    """Round float64 values to ``fmt`` in ``mode``.  NaNs keep their sign and
+    top payload bits and are quieted (as x86 conversions do)."""
+    x = np.asarray(x, np.float64).reshape(-1)
+    bits = x.view(U64)
+    if fmt == FLOAT64 and not ftz:
+        return _quiet_if_nan(bits.copy(), FLOAT64)
+    sign, sig, E, nan, inf = decode(bits, FLOAT64, I64)
+    out = round_pack(sign, sig, E, np.zeros(len(x), bool), fmt, mode, ftz)
+    return _special_convert(out, bits, FLOAT64, fmt, sign, nan, inf)
+
+
+def _quiet_if_nan(bits, fmt):
+    ef = (bits >> U64(fmt.man_bits)) & U64(fmt.exp_mask)
+    frac = bits & U64((1 << fmt.man_bits) - 1)
+    return np.where((ef == fmt.exp_mask) & (frac != 0), _quiet(bits, fmt), bits)
+
+
+def _special_convert(out, bits, src: FloatFormat, dst: FloatFormat, sign, nan, inf):
+    frac = bits & U64((1 << src.man_bits) - 1)
+    d = dst.man_bits - src.man_bits
+    payload = frac << U64(d) if d >= 0 else frac >> U64(-d)
+    nanbits = (sign.astype(U64) << U64(dst.width - 1)) | U64(dst.inf_bits | dst.quiet_bit) | payload
+    infbits = (sign.astype(U64) << U64(dst.width - 1)) | U64(dst.inf_bits)
+    return np.where(nan, nanbits, np.where(inf, infbits, out))
+
+
+def convert(bits: np.ndarray, src: FloatFormat, dst: FloatFormat, mode: str,
+            ftz: bool = False) -> np.ndarray:
+    """Round encodings of ``src`` to ``dst`` in ``mode`` (NaN: sign and top
+    payload bits kept, quieted)."""
+    if ftz:
+        bits = flush(bits, src)
+    dt = object if max(src.precision, dst.precision) > 26 else I64
+    sign, sig, E, nan, inf = decode(bits, src, dt)
+    out = round_pack(sign, sig, E, np.zeros(len(bits), bool), dst, mode, ftz)
+    out = _special_convert(out, bits, src, dst, sign, nan, inf)
+    return flush(out, dst) if ftz else out
+
+
+# -- arithmetic ----------------------------------------------------------------
+def add(a, b, fmt, mode, ftz=False, path=None):
+    return _binary("add", a, b, fmt, mode, ftz, path)
+
+
+def sub(a, b, fmt, mode, ftz=False, path=None):
+    return _binary("sub", a, b, fmt, mode, ftz, path)
+
+
+def mul(a, b, fmt, mode, ftz=False, path=None):
+    return _binary("mul", a, b, fmt, mode, ftz, path)
+
+
+def div(a, b, fmt, mode, ftz=False, path=None):
+    return _binary("div", a, b, fmt, mode, ftz, path)
+
+
+def sqrt(a, fmt, mode, ftz=False, path=None):
+    a = a.astype(U64)
+    if ftz:
+        a = flush(a, fmt)
+    path = path or path_for("sqrt", fmt, mode, ftz)
+    if path in ("native32", "native64"):
+        ft = np.float32 if path == "native32" else np.float64
+        src = a.astype(np.uint32).view(ft) if ft is np.float32 else a.view(ft)
+        with np.errstate(all="ignore"):
+            out = np.sqrt(src).view(np.uint32 if ft is np.float32 else U64).astype(U64)
+    else:
+        sign, sig, E, nan, inf = decode(a, fmt)
+        zero = sig == 0
+        invalid = (sign == 1) & ~zero & ~nan
+        if path == "f64":
+            with np.errstate(all="ignore"):
+                r = np.sqrt(np.abs(to_float64(a, fmt)))
+            res = from_float64(r, fmt, mode, ftz)
+        else:
+            res = _int_sqrt(sig, E, fmt, mode, ftz)
+        res = np.where(zero | inf, a, res)
+        out = _nan_rule(a, None, nan, None, invalid, res, fmt)
+    return flush(out, fmt) if ftz else out
+
+
+_NP_OPS = {"add": np.add, "sub": np.subtract, "mul": np.multiply, "div": np.divide}
+
+
+def _binary(op, a, b, fmt, mode, ftz, path):
+    a = a.astype(U64)
+    b = b.astype(U64)
+    if ftz:
+        a, b = flush(a, fmt), flush(b, fmt)
+    path = path or path_for(op, fmt, mode, ftz)
+    if path in ("native32", "native64"):
+        if path == "native32":
+            x, y, back = a.astype(np.uint32).view(np.float32), b.astype(np.uint32).view(np.float32), np.uint32
+        else:
+            x, y, back = a.view(np.float64), b.view(np.float64), U64
+        with np.errstate(all="ignore"):
+            out = _NP_OPS[op](x, y).view(back).astype(U64)
+        return flush(out, fmt) if ftz else out
+    sa, ma, Ea, nan_a, inf_a = decode(a, fmt)
+    sb, mb, Eb, nan_b, inf_b = decode(b, fmt)
+    if op == "sub":
+        sb = 1 - sb
+    za, zb = ma == 0, mb == 0
+    if path == "f64":
+        xa = to_float64(a, fmt)
+        xb = np.where(sb == 1, -1.0, 1.0) * np.abs(to_float64(b, fmt))
+        with np.errstate(all="ignore"):
+            r = _NP_OPS["add" if op == "sub" else op](xa, xb)
+        res = from_float64(np.where(np.isnan(r), 0.0, r), fmt, mode, ftz)
+        if op in ("add", "sub"):   # exact zero sums: +0, or -0 rounding down
+            zs = (r == 0) & ~(za & zb & (sa == sb))
+            res = np.where(zs, U64(fmt.sign_bit) if mode == "down" else U64(0), res)
+    else:
+        res = {"add": _int_add, "sub": _int_add, "mul": _int_mul, "div": _int_div}[op](
+            sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz)
+    sx = (sa ^ sb).astype(U64) << U64(fmt.width - 1)
+    if op in ("add", "sub"):
+        invalid = inf_a & inf_b & (sa != sb)
+        res = np.where(inf_a, a, np.where(inf_b, (b & U64(fmt.inf_bits)) | (sb.astype(U64) << U64(fmt.width - 1)), res))
+    elif op == "mul":
+        invalid = (inf_a & zb) | (inf_b & za)
+        res = np.where(inf_a | inf_b, sx | U64(fmt.inf_bits), res)
+    else:
+        invalid = (inf_a & inf_b) | (za & zb)
+        res = np.where(inf_a | (zb & ~za), sx | U64(fmt.inf_bits), res)
+        res = np.where(inf_b & ~inf_a, sx, res)
+    out = _nan_rule(a, b, nan_a, nan_b, invalid & ~nan_a & ~nan_b, res, fmt)
+    return flush(out, fmt) if ftz else out
+
+
+def _int_add(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False):
+    p = fmt.precision
+    swap = Eb > Ea
+    sA, mA, EA = np.where(swap, sb, sa), np.where(swap, mb, ma), np.where(swap, Eb, Ea)
+    sB, mB, EB = np.where(swap, sa, sb), np.where(swap, ma, mb), np.where(swap, Ea, Eb)
+    D = EA - EB
+    Dc = np.minimum(D, p + 4)
+    t = np.minimum(D - Dc, p + 1)
+    bq = _shr(mB, t)
+    sticky = (mB - _shl(bq, t)) != 0
+    A = _shl(mA, Dc)
+    same = sA == sB
+    mag_same = A + bq
+    diff = A - bq - sticky.astype(I64)
+    S = np.where(same, mag_same, diff)
+    neg = S < 0
+    S = np.where(neg, -S, S)
+    sign = np.where(same, sA, np.where(neg, 1 - sA, sA))
+    exact_zero = (S == 0) & ~sticky
+    sign = np.where(exact_zero, np.where(same, sA, 1 if mode == "down" else 0), sign)
+    return round_pack(sign, S, EA - Dc, sticky, fmt, mode, ftz)
+
+
+def _int_mul(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False):
+    return round_pack(sa ^ sb, ma * mb, Ea + Eb, np.zeros(len(sa), bool), fmt, mode, ftz)
+
+
+def _normalise(m, E, p):
+    """Shift nonzero significands left to exactly p bits."""
+    k = np.where(m != 0, p - _bitlen(m), 0)
+    return _shl(m, k), E - k
+
+
+def _int_div(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False):
+    p = fmt.precision
+    ma, Ea = _normalise(ma, Ea, p)
+    mb, Eb = _normalise(mb, Eb, p)
+    mbs = np.where(mb == 0, 1, mb)
+    if ma.dtype == object:
+        mbs = mbs.astype(object)
+    num = _shl(ma, np.full(len(ma), p + 2, I64))
+    q = num // mbs
+    r = num - q * mbs
+    return round_pack(sa ^ sb, q, Ea - Eb - (p + 2), r != 0, fmt, mode, ftz)
+
+
+def _isqrt(n):
+    if n.dtype == object:
+        import math
+        return np.array([math.isqrt(int(v)) for v in n], dtype=object)
+    r = np.floor(np.sqrt(n.astype(np.float64))).astype(I64)
+    for _ in range(2):
+        r = np.where(r * r > n, r - 1, r)
+        r = np.where((r + 1) * (r + 1) <= n, r + 1, r)
+    return r
+
+
+def _int_sqrt(m, E, fmt, mode, ftz=False):
+    p = fmt.precision
+    m, E = _normalise(m, E, p)
+    odd = (E & 1) == 1
+    m = _shl(m, odd.astype(I64))
+    E = E - odd
+    k = (p + 4) // 2
+    n = _shl(m, np.full(len(m), 2 * k, I64))
+    r = _isqrt(n)
+    return round_pack(np.zeros(len(m), I64), r, (E - 2 * k) // 2, (r * r) != n, fmt, mode, ftz)

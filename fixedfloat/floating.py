@@ -1,0 +1,363 @@
+"""``Float``: arrays of IEEE-754 binary floating-point numbers on the PE array.
+
+A ``Float`` holds encodings (``.bits``, uint32 for formats of at most 32
+bits, else uint64) of one ``FloatFormat`` in any numpy shape.  Every
+operation runs through ``fixedfloat.engine.dispatch``: the microcode engine
+runs ``float_microcode`` (8-bit ALU programs), the fast engine runs
+``float_fast`` (word-level numpy); both give the same bits and charge the
+same, data-independent cycles.
+
+Semantics (IEEE 754-2008, binary formats):
+
+* ``+ - * /``, ``sqrt``: correctly rounded in the current rounding mode
+  (``fixedfloat.rounding``; default "half_even"; all six modes work).
+* NaN results (x86 SSE rule): the first NaN operand with its quiet bit set;
+  an invalid operation (inf-inf, 0*inf, 0/0, inf/inf, sqrt(<0)) returns the
+  default NaN (sign set, quiet bit set, payload 0: 0xFFC00000 for binary32).
+* ``-x`` and ``abs(x)`` touch only the sign bit (NaNs stay as they are).
+* Comparisons return numpy bool arrays; NaN is unordered (only ``!=`` is
+  True); -0 == +0.
+* ``minimum``/``maximum``: like ``numpy.fmin``/``fmax`` (IEEE minNum/maxNum):
+  a NaN operand is ignored if the other is a number; two NaNs give the first,
+  quieted; -0 counts as smaller than +0.
+* ``floor``, ``ceil``, ``trunc``, ``rint`` (current mode): exact; the result
+  keeps the operand's sign (``ceil(-0.5) == -0``); NaNs are quieted.
+* ``mod(a, b) = a - b*floor(a/b)`` (RenderMan ``mod``), each of the three
+  operations rounded in the current mode -- *not* the exact remainder.
+* ``flush_to_zero()``: inside the block, subnormal operands read as signed
+  zeros and subnormal results (after rounding) become signed zeros.
+
+Promotion: a Python/numpy number or array operand is converted to the other
+operand's format (rounded in the current mode, through float64).  Two Floats
+of different formats raise TypeError: convert one with ``.to_format(fmt)``.
+Shapes broadcast as in numpy.
+"""
+
+from __future__ import annotations
+
+from contextlib import contextmanager
+
+import numpy as np
+
+from . import float_fast as _fast
+from . import float_microcode as _mc
+from .engine import dispatch
+from .float_format import BFLOAT16, FLOAT16, FLOAT32, FLOAT64, FloatFormat
+from .rounding import check_rounding, current_rounding
+
+__all__ = ["Float", "FloatFormat", "FLOAT16", "BFLOAT16", "FLOAT32", "FLOAT64",
+           "flush_to_zero", "ftz_enabled", "fsqrt", "minimum", "maximum", "floor", "ceil",
+           "trunc", "rint", "mod", "table2_float_rows"]
+
+U64 = np.uint64
+_ftz = [False]
+
+
+@contextmanager
+def flush_to_zero(enabled: bool = True):
+    """Float operations in the block flush subnormal operands and results to zero."""
+    _ftz.append(bool(enabled))
+    try:
+        yield
+    finally:
+        _ftz.pop()
+
+
+def ftz_enabled() -> bool:
+    return _ftz[-1]
+
+
+class Float:
+    """An array of floating-point numbers of format ``fmt`` (see module doc)."""
+
+    __array_priority__ = 1000
+
+    def __init__(self, bits: np.ndarray, fmt: FloatFormat):
+        self._bits = np.asarray(bits).astype(fmt.bits_dtype)
+        self.fmt = fmt
+
+    # -- construction / access ------------------------------------------------
+    @classmethod
+    def from_bits(cls, bits, fmt: FloatFormat) -> "Float":
+        """Wrap encodings; ValueError if any is not in ``0 .. 2**width - 1``."""
+        arr = np.asarray(bits)
+        if arr.dtype.kind not in "iu" and not (arr.dtype == object or arr.size == 0):
+            raise ValueError(f"Float.from_bits needs integers, got dtype {arr.dtype}")
+        if arr.size:
+            lo, hi = int(arr.min()), int(arr.max())
+            if lo < 0 or hi >= (1 << fmt.width):
+                bad = lo if lo < 0 else hi
+                raise ValueError(f"bit pattern {bad:#x} out of range for {fmt.name} "
+                                 f"(0 .. {(1 << fmt.width) - 1:#x})")
+        return cls(arr.astype(U64) if arr.dtype != object else np.array(arr, dtype=U64), fmt)
+
+    @classmethod
+    def from_float(cls, x, fmt: FloatFormat = FLOAT32, rounding: str | None = None) -> "Float":
+        """Round numbers (Python, numpy; via float64, exactly for float32/64
+        inputs) to ``fmt`` with ``rounding`` (default: the current mode)."""
+        mode = check_rounding(rounding or current_rounding())
+        x = np.asarray(x, dtype=np.float64)
+        out = _fast.from_float64(x.reshape(-1), fmt, mode).reshape(x.shape)
+        return cls(out, fmt)
+
+    @property
+    def bits(self) -> np.ndarray:
+        return self._bits
+
+    @property
+    def shape(self):
+        return self._bits.shape
+
+    def __len__(self):
+        return len(self._bits)
+
+    def __getitem__(self, idx):
+        return Float(self._bits[idx], self.fmt)
+
+    def to_numpy(self) -> np.ndarray:
+        """float32 values for binary32, float64 (exact) otherwise."""
+        if self.fmt == FLOAT32:
+            return self._bits.astype(np.uint32).view(np.float32)
+        flat = _fast.to_float64(self._bits.reshape(-1).astype(U64), self.fmt)
+        return flat.reshape(self.shape)
+
+    def to_format(self, fmt: FloatFormat, rounding: str | None = None) -> "Float":
+        """Convert to another float format, rounded with ``rounding``."""
+        mode = check_rounding(rounding or current_rounding())
+        src, ftz = self.fmt, ftz_enabled()
+        (a,) = _flat(self)
+        out = dispatch("float.convert", (src, fmt, mode, ftz),
+                       lambda x: _mc.convert(x, src, fmt, mode, ftz),
+                       lambda x: _fast.convert(x, src, fmt, mode, ftz),
+                       (a,), lambda: (np.zeros(1, U64),))
+        return Float(out.reshape(self.shape), fmt)
+
+    def __repr__(self) -> str:
+        return f"Float({self.to_numpy()!r}, fmt={self.fmt.name})"
+
+    # -- arithmetic -------------------------------------------------------------
+    def _bin(self, other, op, reflected=False):
+        a, b = _coerce(self, other)
+        if reflected:
+            a, b = b, a
+        return _binary(op, a, b)
+
+    def __add__(self, o): return self._bin(o, "add")
+    def __radd__(self, o): return self._bin(o, "add", True)
+    def __sub__(self, o): return self._bin(o, "sub")
+    def __rsub__(self, o): return self._bin(o, "sub", True)
+    def __mul__(self, o): return self._bin(o, "mul")
+    def __rmul__(self, o): return self._bin(o, "mul", True)
+    def __truediv__(self, o): return self._bin(o, "div")
+    def __rtruediv__(self, o): return self._bin(o, "div", True)
+    def __mod__(self, o): return mod(*_coerce(self, o))
+    def __rmod__(self, o):
+        a, b = _coerce(self, o)
+        return mod(b, a)
+
+    def __neg__(self): return _unary("neg", self)
+    def __abs__(self): return _unary("abs", self)
+
+    def sqrt(self): return _unary("sqrt", self)
+
+    # -- comparisons -------------------------------------------------------------
+    def _cmp(self, o, op):
+        a, b = _coerce(self, o)
+        fmt = a.fmt
+        x, y = _flat(a, b)
+        out = dispatch("float.cmp", (fmt, op, ftz_enabled()),
+                       lambda p, q: _mc.compare(p, q, fmt, op, ftz_enabled()),
+                       lambda p, q: _fast_compare(p, q, fmt, op, ftz_enabled()),
+                       (x, y), lambda: (np.zeros(1, U64), np.zeros(1, U64)))
+        return out.reshape(_bshape(a, b))
+
+    def __lt__(self, o): return self._cmp(o, "lt")
+    def __le__(self, o): return self._cmp(o, "le")
+    def __gt__(self, o): return self._cmp(o, "gt")
+    def __ge__(self, o): return self._cmp(o, "ge")
+    def __eq__(self, o): return self._cmp(o, "eq")
+    def __ne__(self, o): return self._cmp(o, "ne")
+    __hash__ = None
+
+
+# -- helpers ------------------------------------------------------------------
+def _coerce(a, b):
+    if isinstance(a, Float) and isinstance(b, Float):
+        if a.fmt != b.fmt:
+            raise TypeError(f"Float formats differ ({a.fmt.name} vs {b.fmt.name}); "
+                            f"convert one with .to_format(...)")
+        return a, b
+    if isinstance(a, Float):
+        if hasattr(b, "raw") and hasattr(b, "fmt"):
+            raise TypeError("Float op Fixed: convert with Float.from_fixed(...) or .to_fixed(...)")
+        return a, Float.from_float(b, a.fmt)
+    return Float.from_float(a, b.fmt), b
+
+
+def _bshape(*xs):
+    return np.broadcast_shapes(*(x.shape for x in xs))
+
+
+def _flat(*xs):
+    shape = _bshape(*xs)
+    return tuple(np.broadcast_to(x.bits, shape).reshape(-1).astype(U64) for x in xs)
+
+
+def _dummy(n):
+    return lambda: tuple(np.zeros(1, U64) for _ in range(n))
+
+
+_MC_BIN = {"add": _mc.add, "sub": _mc.sub, "mul": _mc.mul, "div": _mc.div}
+_FAST_BIN = {"add": _fast.add, "sub": _fast.sub, "mul": _fast.mul, "div": _fast.div}
+
+
+def _binary(op, a: Float, b: Float) -> Float:
+    fmt, mode, ftz = a.fmt, current_rounding(), ftz_enabled()
+    x, y = _flat(a, b)
+    out = dispatch("float." + op, (fmt, mode, ftz),
+                   lambda p, q: _MC_BIN[op](p, q, fmt, mode, ftz),
+                   lambda p, q: _FAST_BIN[op](p, q, fmt, mode, ftz),
+                   (x, y), _dummy(2))
+    return Float(out.reshape(_bshape(a, b)), fmt)
+
+
+def _unary(op, a: Float, mode=None) -> Float:
+    fmt, ftz = a.fmt, ftz_enabled()
+    mode = mode or current_rounding()
+    (x,) = _flat(a)
+    mc = {"sqrt": lambda p: _mc.sqrt(p, fmt, mode, ftz),
+          "neg": lambda p: _mc.neg(p, fmt), "abs": lambda p: _mc.abs_(p, fmt),
+          "rint": lambda p: _mc.rint(p, fmt, mode, ftz)}[op]
+    fa = {"sqrt": lambda p: _fast.sqrt(p, fmt, mode, ftz),
+          "neg": lambda p: p ^ U64(fmt.sign_bit),
+          "abs": lambda p: p & U64(fmt.sign_bit - 1),
+          "rint": lambda p: _fast_rint(p, fmt, mode, ftz)}[op]
+    key = (fmt, mode, ftz) if op in ("sqrt", "rint") else (fmt,)
+    out = dispatch("float." + op, key, mc, fa, (x,), _dummy(1))
+    return Float(out.reshape(a.shape), fmt)
+
+
+def _order_key(bits, fmt):
+    """Signed integer key with the IEEE order of non-NaN encodings (-0 == +0)."""
+    mag = (bits & U64(fmt.sign_bit - 1)).astype(np.int64)
+    return np.where((bits >> U64(fmt.width - 1)) == 1, -mag, mag)
+
+
+def _fast_compare(a, b, fmt, op, ftz):
+    if ftz:
+        a, b = _fast.flush(a, fmt), _fast.flush(b, fmt)
+    nan = _isnan(a, fmt) | _isnan(b, fmt)
+    ka, kb = _order_key(a, fmt), _order_key(b, fmt)
+    r = {"lt": ka < kb, "le": ka <= kb, "gt": ka > kb, "ge": ka >= kb,
+         "eq": ka == kb, "ne": ka != kb}[op]
+    return (r | nan) if op == "ne" else (r & ~nan)
+
+
+def _isnan(bits, fmt):
+    return (bits & U64(fmt.sign_bit - 1)) > U64(fmt.inf_bits)
+
+
+def _fast_rint(a, fmt, mode, ftz):
+    if ftz:
+        a = _fast.flush(a, fmt)
+    sign, sig, E, nan, inf = _fast.decode(a, fmt)
+    frac_bits = np.maximum(-E, 0)
+    big = E >= 0
+    r = _rint_int(sign, sig, frac_bits, mode, fmt)
+    out = np.where(big | inf, a, r)
+    return np.where(nan, a | U64(fmt.quiet_bit), out)
+
+
+def _rint_int(sign, sig, s, mode, fmt):
+    sig = sig.astype(object) if sig.dtype == object else sig
+    s = np.minimum(s, fmt.precision + 1)
+    q = _fast._shr(sig, s)
+    rem = sig - _fast._shl(q, s)
+    half = np.where(s > 0, _fast._one_shl(np.maximum(s - 1, 0), np.int64 if sig.dtype != object else object), 0)
+    neg = sign == 1
+    above, tie, inexact = (rem > half) & (s > 0), (rem == half) & (s > 0) & (rem > 0), rem != 0
+    inc = {"zero": np.zeros(len(sign), bool), "down": inexact & neg, "up": inexact & ~neg,
+           "half_even": above | (tie & ((q & 1) == 1)), "half_away": above | tie,
+           "half_up": above | (tie & ~neg)}[mode]
+    n = q + inc.astype(np.int64)
+    return _fast.round_pack(sign, _fast._asdt(n, sig.dtype if sig.dtype == object else np.int64),
+                            np.zeros(len(sign), np.int64), np.zeros(len(sign), bool), fmt, "zero")
+
+
+# -- public functions -----------------------------------------------------------
+def fsqrt(x: Float) -> Float:
+    """Correctly rounded square root in the current mode."""
+    return _unary("sqrt", x)
+
+
+def rint(x: Float) -> Float:
+    """Round to an integral value in the current rounding mode (exact)."""
+    return _unary("rint", x)
+
+
+def floor(x: Float) -> Float:
+    return _unary("rint", x, "down")
+
+
+def ceil(x: Float) -> Float:
+    return _unary("rint", x, "up")
+
+
+def trunc(x: Float) -> Float:
+    return _unary("rint", x, "zero")
+
+
+def _minmax(a, b, op):
+    a, b = _coerce(a, b)
+    fmt, ftz = a.fmt, ftz_enabled()
+    x, y = _flat(a, b)
+    out = dispatch("float." + op, (fmt, ftz),
+                   lambda p, q: _mc.minmax(p, q, fmt, op, ftz),
+                   lambda p, q: _fast_minmax(p, q, fmt, op, ftz),
+                   (x, y), _dummy(2))
+    return Float(out.reshape(_bshape(a, b)), fmt)
+
+
+def _fast_minmax(a, b, fmt, op, ftz):
+    if ftz:
+        a, b = _fast.flush(a, fmt), _fast.flush(b, fmt)
+    na, nb = _isnan(a, fmt), _isnan(b, fmt)
+    ka = _order_key(a, fmt) * 2 - ((a >> U64(fmt.width - 1)) == 1)
+    kb = _order_key(b, fmt) * 2 - ((b >> U64(fmt.width - 1)) == 1)
+    pick_b = (kb < ka) if op == "min" else (kb > ka)
+    out = np.where(pick_b, b, a)
+    out = np.where(na & ~nb, b, np.where(nb & ~na, a, out))
+    return np.where(na & nb, a | U64(fmt.quiet_bit), out)
+
+
+def minimum(a, b) -> Float:
+    """IEEE minNum (numpy.fmin): NaN ignored unless both are NaN; -0 < +0."""
+    return _minmax(a, b, "min")
+
+
+def maximum(a, b) -> Float:
+    """IEEE maxNum (numpy.fmax): NaN ignored unless both are NaN; +0 > -0."""
+    return _minmax(a, b, "max")
+
+
+def mod(a, b) -> Float:
+    """RenderMan mod: ``a - b*floor(a/b)``, each step rounded in the current mode."""
+    a, b = _coerce(a, b)
+    return a - b * floor(a / b)
+
+
+def table2_float_rows(fmt: FloatFormat = FLOAT32) -> dict:
+    """Cycles of one + - * / sqrt in ``fmt`` (nearest-even), derived from the
+    microcode, with and without flush-to-zero: ``{op: {"ieee": n, "ftz": n}}``.
+    (The paper's values are in ``reports.paper``.)"""
+    from .cycles import count_cycles
+    one = Float.from_float(np.ones(1), fmt)
+    rows = {}
+    for ftz in (False, True):
+        for name, fn in (("+", lambda x: x + x), ("-", lambda x: x - x), ("*", lambda x: x * x),
+                         ("/", lambda x: x / x), ("sqrt", fsqrt)):
+            from .rounding import rounding
+            with rounding("half_even"), flush_to_zero(ftz), count_cycles() as c:
+                fn(one)
+            rows.setdefault(name, {})["ftz" if ftz else "ieee"] = c.cycles
+    return rows
