@@ -158,7 +158,8 @@ def div(a, fa, b, fb, out):
     q = abs_(num) // abs_(safe)
     q = np.where((num < 0) != (safe < 0), -q, q)
     q = wrap(q, out)
-    q = np.where(zero, np.where(A >= 0, out.max_raw, out.min_raw), q)
+    sat = np.where(A >= 0, np.array(out.max_raw, dtype=object), np.array(out.min_raw, dtype=object))
+    q = np.where(zero, sat, q.astype(object))
     return to_raw(q, out)
 
 
@@ -213,12 +214,18 @@ def compare(a, fa, b, fb):
 
 
 def minmax(a, fa, b, fb, out, take_max):
+    """The larger (smaller) value, exact at ``max(ea, eb)``, then stored in
+    ``out`` (floored when the 64-bit cap lowered its exponent)."""
     c = compare(a, fa, b, fb)
-    e = out.exp
+    e = max(fa.exp, fb.exp)
     x = align(a, fa, e)
     y = align(b, fb, e)
+    if x.dtype == object or y.dtype == object:
+        x, y = x.astype(object), y.astype(object)
     pick = (c > 0) if take_max else (c < 0)
-    return to_raw(np.where(pick, x, y), out)
+    lo = min(fa.min_raw << (e - fa.exp), fb.min_raw << (e - fb.exp))
+    hi = max(fa.max_raw << (e - fa.exp), fb.max_raw << (e - fb.exp))
+    return finish(np.where(pick, x, y), lo, hi, e, out)
 
 
 def shift(a, fa, k, left):

@@ -230,7 +230,8 @@ def div(a, fa, b, fb, out):
     else:
         qe = Exact(0, qmax, out.exp)
     res = cast_word(q, qe, out, "down", "wrap", k)
-    natural = not out.signed and num.nbytes <= den.nbytes and 8 * q.nbytes >= out.size
+    natural = (sa is None and sb is None and not out.signed and num.nbytes <= den.nbytes
+               and 8 * q.nbytes >= out.size)
     if not natural:
         zero = alu.flag_not(W.nonzero(den, k))
         if sa is None:
@@ -304,11 +305,15 @@ def minmax(a, fa, b, fb, out, take_max):
     d, _, _, e = _difference(a, fa, b, fb, k)
     lt = W.negative(d)                                  # a < b
     pick_b = lt if take_max else alu.flag_not(lt)       # max: b where a < b
-    x = W.shl(load(a, fa), e - fa.exp, out.nbytes, k)
-    y = W.shl(load(b, fb), e - fb.exp, out.nbytes, k)
+    lo = min(fa.min_raw << (e - fa.exp), fb.min_raw << (e - fb.exp))
+    hi = max(fa.max_raw << (e - fa.exp), fb.max_raw << (e - fb.exp))
+    exact = Exact(lo, hi, e)
+    x = W.shl(load(a, fa), e - fa.exp, exact.nbytes, k)
+    y = W.shl(load(b, fb), e - fb.exp, exact.nbytes, k)
     if not take_max:
         pick_b = alu.flag_and(pick_b, W.nonzero(d, k))  # min: b where a > b
-    return store(W.select(pick_b, y, x, out.nbytes, k), out)
+    z = W.select(pick_b, y, x, exact.nbytes, k)
+    return store(cast_word(Word(z.b, exact.signed), exact, out, "down", "wrap", k), out)
 
 
 def shift(a, fa, n, left):
