@@ -1,0 +1,66 @@
+"""Rounding fitted coefficients to binary32, one at a time, refitting the rest.
+
+Order: c[0], c[1], ..., c[n-1] (low degree first: those matter most, and the higher
+ones that are still free can absorb the rounding error).  For each coefficient both
+binary32 neighbours of the current float64 value are tried (round down / round up);
+with each, the still-free coefficients are refitted by the minimax LP (minimax.py,
+monomial basis, QR-preconditioned), and the neighbour giving the smaller refitted
+float64 relative error is kept.  The last coefficient is chosen the same way by the
+float64 relative error with nothing left to refit.
+
+``polish`` is an optional last step that works on the *binary32-evaluated* error
+(the only error that matters): coordinate search over +-1 ulp changes of each
+coefficient, accepted while the sampled max ulp error decreases.
+"""
+import numpy as np
+
+F32 = np.float32
+
+
+def neighbours32(v):
+    """The binary32 values just below/above (or equal to) float64 v, nearest first."""
+    r = F32(v)
+    other = np.nextafter(r, F32(np.inf) if float(r) < v else F32(-np.inf))
+    if float(r) == v:
+        return [r]
+    return [r, other]
+
+
+def round_coefficients(problem, coef):
+    """Return binary32 coefficients (np.float32 array) by round-one-then-refit."""
+    n = len(coef)
+    fixed = {}
+    current = np.array(coef, dtype=np.float64)
+    for j in range(n):
+        best = None
+        for cand in neighbours32(current[j]):
+            trial = dict(fixed)
+            trial[j] = float(cand)
+            if len(trial) < n:
+                c, err = problem.solve(fixed=trial)
+            else:
+                c = np.array([trial[i] for i in range(n)])
+                err = float(np.max(np.abs(problem.relative_error(c, problem.fine))))
+            if best is None or err < best[0]:
+                best = (err, cand, c)
+        fixed[j] = float(best[1])
+        current = best[2]
+    return np.array([fixed[j] for j in range(n)], dtype=F32), best[0]
+
+
+def polish(coef32, score, passes=3):
+    """Coordinate search of +-1 ulp steps on coef32 minimising score(coef32) (a float)."""
+    c = np.array(coef32, dtype=F32)
+    best = score(c)
+    for _ in range(passes):
+        improved = False
+        for j in range(len(c)):
+            for direction in (-np.inf, np.inf):
+                trial = c.copy()
+                trial[j] = np.nextafter(c[j], F32(direction))
+                s = score(trial)
+                if s < best:
+                    c, best, improved = trial, s, True
+        if not improved:
+            break
+    return c, best
