@@ -38,7 +38,8 @@ def test_recorded_max_reproduced(name, variant):
     # ... and nowhere on a fixed-seed sample is it exceeded
     x = measure.sample(spec, n=1 << 17, seed=7)
     e_s = ulp_error(kernels.evaluate(e, x), spec.reference(x.astype(np.float64)))
-    assert np.max(e_s) <= err["max_ulp"] * (1 + 1e-6)
+    # max_ulp is recorded to 6 significant digits: allow half a unit of the 6th
+    assert np.max(e_s) <= err["max_ulp"] * (1 + 5e-6)
 
 
 @pytest.mark.parametrize("name", [s.name for s in SPECS if s.symmetric])
