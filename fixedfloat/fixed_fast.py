@@ -84,15 +84,6 @@ def saturate(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
     return np.clip(v, fmt.min_raw, fmt.max_raw)
 
 
-def rescale(v: np.ndarray, e_in: int, e_out: int, mode: str, bits: int) -> np.ndarray:
-    """Integers ``v`` at exponent ``e_in`` re-expressed at ``e_out``, rounded."""
-    s = e_in - e_out
-    if s <= 0:
-        v = wide(v, bits - s)
-        return v * (1 << -s) if v.dtype != object else v * (1 << -s)
-    return round_shift_right(wide(v, bits), s, mode)
-
-
 def cast(a, fa: FixedFormat, out: FixedFormat, rounding: str, overflow: str) -> np.ndarray:
     """Raw ``a`` of format ``fa`` in format ``out``."""
     return finish(ints(a, fa.min_raw, fa.max_raw), fa.min_raw, fa.max_raw, fa.exp, out,

@@ -183,8 +183,3 @@ def sqrt_format(a: FixedFormat) -> FixedFormat:
     e = sqrt_input_exp(a)
     m = (a.size - (1 if a.signed else 0)) + (e - a.exp)
     return FixedFormat(max(1, (m + 1) // 2), e // 2, False)
-
-
-def common_format(a: FixedFormat, b: FixedFormat) -> FixedFormat:
-    """A format holding every value of both (used to compare them)."""
-    return minmax_format(a, b)
