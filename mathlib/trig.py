@@ -42,7 +42,7 @@ from fixedfloat import Fixed, FixedFormat, from_fixed, to_fixed, where
 from .polynomial import (as_float32, check_variant, const, evaluate, evaluate_parts_x2,
                          evaluate_sin_or_cos)
 
-__all__ = ["sin", "cos", "tan", "reduce_pio2", "two_over_pi_bits", "signbit", "bits_as_fixed",
+__all__ = ["sin", "cos", "tan", "on_reduced_domain", "reduce_pio2", "two_over_pi_bits", "signbit", "bits_as_fixed",
            "keep_zero"]
 
 U32 = FixedFormat(32, 0, False)
@@ -194,27 +194,78 @@ def reduce_pio2(x, tail: bool = False) -> tuple:
     return k, u, lo
 
 
-def _sin_or_cos(x, variant, cos_shift):
-    """sin(x) (``cos_shift`` 0) or cos(x) (1) = +-sin_k(u) or +-cos_k(u) by (k + shift) mod 4:
-    one merged kernel pass (``polynomial.evaluate_sin_or_cos``), the kernel picked per lane."""
-    check_variant(variant)
-    k, u = reduce_pio2(x)
+def _sin_or_cos(k, u, variant, cos_shift):
+    """sin (``cos_shift`` 0) or cos (1) from the reduction (k, u): +-sin_k(u) or +-cos_k(u) by
+    (k + shift) mod 4, one merged kernel pass (``polynomial.evaluate_sin_or_cos``), the kernel
+    picked per lane."""
     j = (k + cos_shift) & 3
     y = evaluate_sin_or_cos(variant, u, (j & 1) == 0)
     return where(j >= 2, -y, y)
 
 
-def sin(x, variant: str = "exact") -> ff.Float:
-    """sin(x), binary32, every finite x; exact: <= 1 ulp on |x| <= pi/4 (kernel error)."""
-    x = as_float32(x)
-    y = _sin_or_cos(x, variant, 0)
+def _sin_from(x, k, u, ulo, variant):
+    y = _sin_or_cos(k, u, variant, 0)
     # sin(-0) = -0: the exact kernel x + x^3 P gives -0 + (+0) = +0 (P(0) < 0)
     return keep_zero(x, y) if variant == "exact" else y
 
 
+def _cos_from(x, k, u, ulo, variant):
+    return _sin_or_cos(k, u, variant, 1)
+
+
+def _tan_from(x, k, u, ulo, variant):
+    if variant == "fast":
+        y = evaluate("tan", "fast", u, ftz="horner")
+    else:
+        head, tail, u2 = evaluate_parts_x2("tan", "exact", u, ftz="horner")
+        y = head + (tail + ulo * (_ONE + u2))
+    y = where((k & 1) == 1, _MINUS_ONE / y, y)
+    return keep_zero(x, y) if variant == "exact" else y  # tan(+-0) = +-0 (u + (+0) is +0)
+
+
+_FROM_REDUCTION = {"sin": _sin_from, "cos": _cos_from, "tan": _tan_from}
+
+
+def _trig(name, x, variant):
+    check_variant(variant)
+    x = as_float32(x)
+    if name == "tan" and variant == "exact":
+        k, u, ulo = reduce_pio2(x, tail=True)
+    else:
+        (k, u), ulo = reduce_pio2(x), None
+    return _FROM_REDUCTION[name](x, k, u, ulo, variant)
+
+
+def on_reduced_domain(name: str, x, variant: str = "exact") -> ff.Float:
+    """``name``(x) (sin, cos or tan) for |x| <= RN32(pi/4), without running the reduction.
+
+    There ``reduce_pio2`` returns k = 0, u = x and u_lo = +0 (its first case), so this is the
+    same program after the reduction and gives the same bits as ``sin``/``cos``/``tan``
+    (tests/mathlib/test_trig.py checks it); it exists so the exhaustive sweep of the kernels'
+    domain (``python -m reports.precision --exhaustive``) does not spend its hours in the
+    Payne-Hanek reduction those lanes discard.  Raises ValueError for any other x."""
+    if name not in _FROM_REDUCTION:
+        raise ValueError(f"on_reduced_domain: name must be one of {sorted(_FROM_REDUCTION)}, "
+                         f"got {name!r}")
+    check_variant(variant)
+    x = as_float32(x)
+    mag = x.bits.astype(np.uint64) & 0x7FFFFFFF
+    if (mag > PIO4_BITS).any():
+        bad = x.to_numpy().ravel()[np.argmax((mag > PIO4_BITS).ravel())]
+        raise ValueError(f"on_reduced_domain: |x| must be <= RN32(pi/4) = "
+                         f"{float(np.uint32(PIO4_BITS).view(np.float32))!r}, got {bad!r}")
+    k = np.zeros(x.bits.shape, dtype=np.uint8)
+    return _FROM_REDUCTION[name](x, k, x, const(0.0), variant)
+
+
+def sin(x, variant: str = "exact") -> ff.Float:
+    """sin(x), binary32, every finite x; exact: <= 1 ulp on |x| <= pi/4 (kernel error)."""
+    return _trig("sin", x, variant)
+
+
 def cos(x, variant: str = "exact") -> ff.Float:
     """cos(x), binary32, every finite x; exact: <= 1 ulp on |x| <= pi/4 (kernel error)."""
-    return _sin_or_cos(x, variant, 1)
+    return _trig("cos", x, variant)
 
 
 def tan(x, variant: str = "exact") -> ff.Float:
@@ -233,17 +284,7 @@ def tan(x, variant: str = "exact") -> ff.Float:
     ``mathlib.polynomial.check_ftz_horner`` (a flushed product is absorbed by the next
     coefficient; u2 flushes only for |u| < 2^-63, where u*u2 is +-0 either way and 1 + u2 is
     1 either way).  The products of the head + tail split and of the correction stay IEEE."""
-    check_variant(variant)
-    x = as_float32(x)
-    if variant == "fast":
-        k, u = reduce_pio2(x)
-        y = evaluate("tan", "fast", u, ftz="horner")
-    else:
-        k, u, ulo = reduce_pio2(x, tail=True)
-        head, tail, u2 = evaluate_parts_x2("tan", "exact", u, ftz="horner")
-        y = head + (tail + ulo * (_ONE + u2))
-    y = where((k & 1) == 1, _MINUS_ONE / y, y)
-    return keep_zero(x, y) if variant == "exact" else y  # tan(+-0) = +-0 (u + (+0) is +0)
+    return _trig("tan", x, variant)
 
 
 # the range the reports sweep densely (the functions hold for every finite binary32)

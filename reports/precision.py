@@ -11,6 +11,9 @@ For each name in ``mathlib.FUNCTIONS`` and each variant ("exact", "fast") two sw
               ``mathlib/polynomials.json``; exp: |x| <= ln2/2; sqrt: [1, 4)), a dense
               uniform sample by default, every binary32 in it with ``exhaustive=True``
               (``python -m reports.precision --exhaustive``; hours for the 2^31-input domains).
+              sin, cos, tan are swept there through ``mathlib.trig.on_reduced_domain``: the
+              same program minus the Payne-Hanek reduction whose result those lanes discard
+              (k = 0, u = x; same bits, tests/mathlib/test_trig.py), ~30x faster.
 
 Errors, all with numpy float64 on the same binary32 inputs as the reference:
 
@@ -203,6 +206,15 @@ def evaluate(name: str, variant: str, args) -> np.ndarray:
         return mathlib.FUNCTIONS[name](*args, variant=variant).to_numpy()
 
 
+def evaluate_reduced(name: str, variant: str, x) -> np.ndarray:
+    """``evaluate`` on inputs of the reduced domain (the exhaustive sweep's evaluator)."""
+    if name in ("sin", "cos", "tan"):
+        from mathlib import trig
+        with ff.engine("fast"):
+            return trig.on_reduced_domain(name, x, variant).to_numpy()
+    return evaluate(name, variant, (x,))
+
+
 def reference(name: str, args) -> np.ndarray:
     with np.errstate(all="ignore"):
         return REFERENCES[name](*(a.astype(np.float64) for a in args))
@@ -214,7 +226,7 @@ def measure(name: str, variant: str, sweep: str, n: int = DENSE, exhaustive: boo
     acc = _Acc()
     if exhaustive and sweep == "reduced":
         for x in exhaustive_chunks(name):
-            acc.add((x,), errors(evaluate(name, variant, (x,)), reference(name, (x,))))
+            acc.add((x,), errors(evaluate_reduced(name, variant, x), reference(name, (x,))))
     else:
         rng = np.random.default_rng([SEED, sorted(REFERENCES).index(name), sweep == "reduced"])
         args = inputs(name, sweep, n, rng)
@@ -305,7 +317,9 @@ def markdown(data: dict) -> str:
     if recorded:
         lines += ["", "## Exhaustive sweeps of the reduced domains (recorded)", "",
                   f"Every binary32 input of the reduced domain, from `{RECORDED.name}` (written by "
-                  "`make precision-exhaustive`; only the functions listed were run).", "",
+                  "`make precision-exhaustive`; only the functions listed were run; sin, cos and "
+                  "tan through `mathlib.trig.on_reduced_domain`, the same bits without the "
+                  "reduction those inputs skip).", "",
                   "| function | variant | domain | inputs | max ulp | mean ulp | max ulp vs f64 "
                   "| rel bits |", "|---|---|---|---:|---:|---:|---:|---:|"]
         for r in recorded:

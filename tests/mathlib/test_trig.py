@@ -192,6 +192,24 @@ def test_on_the_kernel_domain_the_function_is_the_kernel(name, variant, rng, h):
     assert h.same_bits(mathlib.FUNCTIONS[name](x, variant).to_numpy(), want)
 
 
+@pytest.mark.parametrize("name", FUNCS)
+@pytest.mark.parametrize("variant", ["exact", "fast"])
+def test_on_reduced_domain_gives_the_functions_bits(name, variant, rng, h):
+    """trig.on_reduced_domain (what the exhaustive precision sweep runs) == the function itself
+    on |x| <= RN32(pi/4), zeros, subnormals and the bound included; outside it raises."""
+    x = np.concatenate([rng.uniform(-float(PIO4), float(PIO4), 3000),
+                        h.random_finite(rng, 1000, max_bits=0x3F490FDB),
+                        [PIO4, -PIO4, 0.0, -0.0, 1e-45, -1e-45]]).astype(np.float32)
+    x = np.concatenate([x, -x])
+    got = trig.on_reduced_domain(name, x, variant).to_numpy()
+    assert h.same_bits(got, mathlib.FUNCTIONS[name](x, variant).to_numpy())
+    past = np.uint32(0x3F490FDC).view(np.float32)
+    with pytest.raises(ValueError, match="RN32"):
+        trig.on_reduced_domain(name, np.array([0.5, -past], np.float32), variant)
+    with pytest.raises(ValueError, match="one of"):
+        trig.on_reduced_domain("asin", x, variant)
+
+
 def test_window_is_the_exact_bits_of_2_over_pi(h):
     """_window(be) = floor(2^(be-56) * 2/pi) mod 2^96 for every biased exponent the wide path
     uses (126..254), and the clamped value (that of 126) below; reference: an independent pi."""
