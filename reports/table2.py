@@ -17,6 +17,18 @@ What "16-bit add" etc. means here (the paper does not say; our reading):
 Operands are unsigned; the cycles of the signed versions are shown beside
 them (``cycles_signed``): signed division pays for magnitudes and the
 quotient's sign, the other operations cost the same or nearly.
+
+float32 rows: binary32, nearest-even, full IEEE (``cycles``: gradual
+underflow) and flush-to-zero (``cycles_ftz``, ``ratio_ftz``), both beside the
+paper.  Which one the paper timed it does not say (3.1 Types: "32-bit IEEE
+single precision format"); its own numbers point to flush-to-zero: its
+multiply (2.04 us) is cheaper than its add (3.08 us).  With gradual underflow
+a multiply must move its significand both ways with variable shifts (left to
+normalise a subnormal operand, right to denormalise a tiny product) -- as
+much shifting as an add's alignment and normalisation -- and pay the partial
+products on top, so under any cost table where shifts cost the same in both
+it is dearer than the add; a flush-to-zero multiply has no variable shift and
+is cheaper than the add, as in the paper (the report shows both orderings).
 """
 
 from __future__ import annotations
@@ -54,8 +66,8 @@ def _float_rows() -> list[dict]:
     except ImportError:
         return []
     cyc = table2_float_rows()
-    return [{"op": op, "type": "float32", "cycles": cyc[op]["ieee"], "cycles_ftz": cyc[op]["ftz"]}
-            for op in FIXED_OPS]
+    return [{"op": op, "type": "float32", "cycles": cyc[op]["ieee"], "cycles_ftz": cyc[op]["ftz"],
+             "us_ftz": ff.cycles_to_us(cyc[op]["ftz"])} for op in FIXED_OPS]
 
 
 def _noise_rows() -> list[dict]:
@@ -78,6 +90,8 @@ def rows() -> list[dict]:
         r["us"] = ff.cycles_to_us(r["cycles"])
         r["paper_us"] = TABLE2_US.get((r["op"], r["type"]))
         r["ratio"] = (r["us"] / r["paper_us"]) if r["paper_us"] else None
+        if "us_ftz" in r:
+            r["ratio_ftz"] = (r["us_ftz"] / r["paper_us"]) if r["paper_us"] else None
     return out
 
 
@@ -94,18 +108,25 @@ def markdown(data: dict) -> str:
         "two fixed sqrt rows; see fixedfloat/costs.py); every other "
         "entry is a prediction of the cost table.",
         "",
-        "| op | type | our cycles | our us | paper us | ours / paper | signed / flush-to-zero cycles |",
-        "|---|---|---:|---:|---:|---:|---:|",
+        "| op | type | our cycles | our us | paper us | ours / paper | signed cycles "
+        "| flush-to-zero cycles | ftz / paper |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in data["rows"]:
         paper, ratio = paper_cells(r)
-        signed = str(r.get("cycles_signed", r.get("cycles_ftz", "-")))
+        signed = str(r.get("cycles_signed", "-"))
+        ftz = str(r.get("cycles_ftz", "-"))
+        ftz_ratio = f"{r['ratio_ftz']:.2f}" if r.get("ratio_ftz") is not None else "-"
         lines.append(f"| {r['op']} | {r['type']} | {r['cycles']} | {r['us']:.2f} | {paper} | "
-                     f"{ratio} | {signed} |")
+                     f"{ratio} | {signed} | {ftz} | {ftz_ratio} |")
     for r in data["rows"]:
         if r["op"] == "noise" and "cycles_by_dims" in r:
             dims = ", ".join(f"{d}-D {c}" for d, c in sorted(r["cycles_by_dims"].items()))
             lines += ["", f"noise {r['type']}: the row is one {r['dims']}-D call "
                           f"(the paper does not say which it timed); cycles by dimension: {dims}."]
-    lines += ["", "Operand conventions: see `reports/table2.py`."]
+    lines += ["", "float32: binary32 nearest-even; \"our cycles\" with gradual underflow (full IEEE), "
+              "beside it flush-to-zero. The paper's multiply is cheaper than its add, which only "
+              "a multiply without variable shifts, i.e. flush-to-zero, reproduces (reasoning in "
+              "`reports/table2.py`).",
+              "", "Operand conventions: see `reports/table2.py`."]
     return "\n".join(lines) + "\n"
