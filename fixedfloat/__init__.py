@@ -24,6 +24,7 @@ from .floating import (BFLOAT16, FLOAT16, FLOAT32, FLOAT64, Float, FloatFormat, 
                        flush_to_zero, fsqrt, rint, trunc)
 from .float_convert import frexp, from_fixed, ldexp, to_fixed
 from .where import where
+from .flags import flag_and, flag_not, flag_or, flag_xor
 from .rounding import OVERFLOW_MODES, ROUNDING_MODES, current_rounding, rounding
 
 __all__ = [
@@ -34,5 +35,5 @@ __all__ = [
     "Float", "FloatFormat", "FLOAT16", "BFLOAT16", "FLOAT32", "FLOAT64", "flush_to_zero",
     "fsqrt", "floor", "ceil", "trunc", "rint",
     "OVERFLOW_MODES", "ROUNDING_MODES", "current_rounding", "rounding",
-    "where", "ldexp", "frexp", "to_fixed", "from_fixed",
+    "where", "flag_and", "flag_or", "flag_not", "flag_xor", "ldexp", "frexp", "to_fixed", "from_fixed",
 ]

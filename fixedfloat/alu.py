@@ -146,6 +146,11 @@ def flag_or(f: np.ndarray, g: np.ndarray) -> np.ndarray:
     return f | g
 
 
+def flag_xor(f: np.ndarray, g: np.ndarray) -> np.ndarray:
+    _charge("flag", _COST["flag"])
+    return f ^ g
+
+
 def mul(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Unsigned 8x8 -> 16 multiply: (low byte, high byte)."""
     _charge("mul", _COST["mul"])

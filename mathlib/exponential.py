@@ -246,7 +246,7 @@ def _log_specials(x: ff.Float, y: ff.Float) -> ff.Float:
     negative NaNs excluded), +inf is b == 0x7f800000."""
     b = bits_as_fixed(x)
     y = ff.where(ff.shift(b, 1, left=True) == 0, _c(-np.inf), y)
-    y = ff.where((b > 0x80000000) & (b <= 0xFF800000), const(_DEFAULT_NAN, bits=True), y)
+    y = ff.where(ff.flag_and(b > 0x80000000, b <= 0xFF800000), const(_DEFAULT_NAN, bits=True), y)
     return ff.where(b == 0x7F800000, _c(np.inf), y)
 
 
@@ -429,7 +429,7 @@ def _is_int_odd(y: ff.Float):
     """(integer, odd) lane masks of a finite y (|y| >= 2^24 is an even integer)."""
     is_int = ff.floor(y) == y
     h = y * _c(0.5)
-    return is_int, is_int & (ff.floor(h) != h)
+    return is_int, ff.flag_and(is_int, ff.floor(h) != h)
 
 
 @_nearest
@@ -441,7 +441,7 @@ def pow(x, y, variant: str = "exact") -> ff.Float:
     ax = abs(x)
     big = 2.0 ** 33                               # |y| >= 2^33 over/underflows unless |x| == 1
     yc = _clamp_keep_nan(y, -big, big)
-    finite = (ax > 0.0) & (ax < np.inf)
+    finite = ff.flag_and(ax > 0.0, ax < np.inf)
     axs = ff.where(finite, ax, _c(1.0))           # keep the arithmetic of special lanes tame
     if variant == "exact":
         lh, ll = _log2_hilo(axs)
@@ -457,10 +457,10 @@ def pow(x, y, variant: str = "exact") -> ff.Float:
     mag = ff.where(ax == np.inf, ff.where(yc < 0.0, _c(0.0), _c(np.inf)), mag)
     sx = ff.where(x == 0.0, _c(1.0) / x, x)       # the sign of -0 shows as 1/-0 = -inf
     neg = sx < 0.0
-    r = ff.where(neg & odd, -mag, mag)
-    r = ff.where(neg & ~is_int & finite, const(_DEFAULT_NAN, bits=True), r)
-    r = ff.where((x != x) | (y != y), x + y, r)   # a quiet NaN (the first NaN operand)
-    return ff.where((y == 0.0) | (x == 1.0), _c(1.0), r)
+    r = ff.where(ff.flag_and(neg, odd), -mag, mag)
+    r = ff.where(ff.flag_and(neg, ff.flag_not(is_int), finite), const(_DEFAULT_NAN, bits=True), r)
+    r = ff.where(ff.flag_or(x != x, y != y), x + y, r)   # a quiet NaN (the first NaN operand)
+    return ff.where(ff.flag_or(y == 0.0, x == 1.0), _c(1.0), r)
 
 
 def _log2_fast(ax):

@@ -82,7 +82,8 @@ def asin(x, variant: str = "exact") -> ff.Float:
     if variant == "exact":
         h, c = evaluate_parts("asin", "exact", t)
         small = h + c                                   # == evaluate("asin", "exact", x)
-        r_big = _combine(off, where(neg, -_PIO2_LO, _PIO2_LO), h, c, ~neg, double=True)
+        r_big = _combine(off, where(neg, -_PIO2_LO, _PIO2_LO), h, c, ff.flag_not(neg),
+                         double=True)
     else:
         y = evaluate("asin", "fast", t)
         small = y
@@ -99,14 +100,15 @@ def acos(x, variant: str = "exact") -> ff.Float:
     neg = signbit(x)
     # small: pi/2 - k(x);  x > 1/2: 0 + 2 k(s);  x < -1/2: pi - 2 k(s)
     off_hi = where(big, where(neg, _PI_HI, _ZERO), _PIO2_HI)
+    subtract = ff.flag_or(neg, ff.flag_not(big))      # the result is off - k, else off + k
     if variant == "exact":
         h, c = evaluate_parts("asin", "exact", t)
         off_lo = where(big, where(neg, _PI_LO, _ZERO), _PIO2_LO)
-        r = _combine(off_hi, off_lo, h, c, neg | ~big, double=big)
+        r = _combine(off_hi, off_lo, h, c, subtract, double=big)
     else:
         y = evaluate("asin", "fast", t)
         yy = where(big, y + y, y)
-        r = off_hi + where(neg | ~big, -yy, yy)
+        r = off_hi + where(subtract, -yy, yy)
     return where(a > _ONE, _DEFAULT_NAN, r)
 
 

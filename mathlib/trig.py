@@ -143,6 +143,19 @@ def _window(be: Fixed) -> list:
     return w
 
 
+def _k_of(bit0, bit1) -> np.ndarray:
+    """k mod 4 as the uint8 array ``reduce_pio2`` returns: the host's view of the two flags
+    that hold k's bits (no PE work)."""
+    return (bit1.astype(np.uint8) << 1) | bit0.astype(np.uint8)
+
+
+def _bits_of_k(k) -> tuple:
+    """The two flags holding k's bits (bit 0, bit 1): reading them back is no PE work beyond
+    the flag load each ``where`` charges."""
+    k = np.asarray(k)
+    return (k & 1) != 0, (k & 2) != 0
+
+
 def reduce_pio2(x, tail: bool = False) -> tuple:
     """x = k*pi/2 + u for every binary32 x: returns (k mod 4 as a uint8 numpy array, u Float),
     and with ``tail=True`` also u_lo, the binary32 rounding of (x - k*pi/2) - u (0 where u is
@@ -178,9 +191,11 @@ def reduce_pio2(x, tail: bool = False) -> tuple:
     small = X <= PIO4_BITS
     finite = be < 255
     isinf = X == 0x7F800000
-    k = q2.astype(np.uint8) * 2 + q1.astype(np.uint8)            # the flags hold k's bits
-    k = np.where(neg, (4 - k) & 3, k)
-    k = np.where(small | ~finite, 0, k).astype(np.uint8)
+    # k's bits are the flags q1 (bit 0) and q2 (bit 1); -k mod 4 keeps bit 0 and flips bit 1
+    # where bit 0 is set; lanes off the wide path get k = 0
+    q2 = ff.flag_xor(q2, ff.flag_and(neg, q1))
+    wide = ff.flag_and(finite, ff.flag_not(small))
+    k = _k_of(ff.flag_and(q1, wide), ff.flag_and(q2, wide))
     u = where(small, x, where(finite, where(neg, -u_big, u_big),
                               where(isinf, _DEFAULT_NAN, x)))    # NaN: x, quieted by the kernel
     if not tail:
@@ -190,7 +205,7 @@ def reduce_pio2(x, tail: bool = False) -> tuple:
     t40 = FixedFormat(40, u_fixed.fmt.exp, True)
     lo_fixed = ff.sub(ff.cast(u_fixed, t40), to_fixed(u_big, t40), out=t40)
     lo = from_fixed(lo_fixed, ff.FLOAT32)
-    lo = where(small | ~finite, const(0.0), where(neg, -lo, lo))
+    lo = where(wide, where(neg, -lo, lo), const(0.0))
     return k, u, lo
 
 
@@ -198,9 +213,13 @@ def _sin_or_cos(k, u, variant, cos_shift):
     """sin (``cos_shift`` 0) or cos (1) from the reduction (k, u): +-sin_k(u) or +-cos_k(u) by
     (k + shift) mod 4, one merged kernel pass (``polynomial.evaluate_sin_or_cos``), the kernel
     picked per lane."""
-    j = (k + cos_shift) & 3
-    y = evaluate_sin_or_cos(variant, u, (j & 1) == 0)
-    return where(j >= 2, -y, y)
+    k1, k2 = _bits_of_k(k)
+    if cos_shift:               # j = k + 1: even where k is odd; j >= 2 where k is 1 or 2
+        want_sin, negate = k1, ff.flag_xor(k1, k2)
+    else:
+        want_sin, negate = ff.flag_not(k1), k2
+    y = evaluate_sin_or_cos(variant, u, want_sin)
+    return where(negate, -y, y)
 
 
 def _sin_from(x, k, u, ulo, variant):
@@ -219,7 +238,7 @@ def _tan_from(x, k, u, ulo, variant):
     else:
         head, tail, u2 = evaluate_parts_x2("tan", "exact", u, ftz="horner")
         y = head + (tail + ulo * (_ONE + u2))
-    y = where((k & 1) == 1, _MINUS_ONE / y, y)
+    y = where(_bits_of_k(k)[0], _MINUS_ONE / y, y)
     return keep_zero(x, y) if variant == "exact" else y  # tan(+-0) = +-0 (u + (+0) is +0)
 
 
