@@ -31,6 +31,10 @@ NOTES = [
     "Fast variants: value and first derivative matched at both ends of the domain "
     "(log2/ln: quartic through 0 so the relative error stays finite at u = 1), "
     "coefficients rounded to nearest binary32.",
+    "ln and log2: mathlib evaluates these kernels in fixed point (mathlib/exponential.py, "
+    "_log_fixed) with these coefficients; the errors recorded here are those of the "
+    "binary32 evaluation the term search used, mathlib's own are in "
+    "`python -m reports precision`.",
 ]
 
 
