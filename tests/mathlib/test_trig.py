@@ -168,15 +168,16 @@ def test_bad_variant_and_input_types():
 
 @pytest.mark.exhaustive
 @pytest.mark.parametrize("name", ["sin", "cos"])
-def test_dense_sweep_of_the_reduced_domain(name, h):
-    """Every 127th binary32 of [-RN32(pi/4), RN32(pi/4)] (17 M inputs; ~4 min each here)."""
-    worst, step, top = 0.0, 127, 0x3F490FDB
-    for start in range(0, top + 1, step * 1_000_000):
-        b = np.arange(start, min(start + step * 1_000_000, top + 1), step, dtype=np.uint32)
+def test_exhaustive_sweep_of_the_reduced_domain(name, h):
+    """Every binary32 of [-RN32(pi/4), RN32(pi/4)] (2.1e9 inputs, chunks of 2^22; ~6 min each
+    here) through trig.on_reduced_domain, which gives the function's bits there (tested above
+    on samples): exact within 1 ulp."""
+    worst, top, step = 0.0, 0x3F490FDB, 1 << 22
+    for start in range(0, top + 1, step):
+        b = np.arange(start, min(start + step, top + 1), dtype=np.uint32)
         for x in (b.view(np.float32), -b.view(np.float32)):
-            y = mathlib.FUNCTIONS[name](x).to_numpy()
-            err = h.ulp_error(y, REF[name](x.astype(np.float64)))
-            worst = max(worst, float(err.max()))
+            y = trig.on_reduced_domain(name, x).to_numpy()
+            worst = max(worst, float(h.ulp_error(y, REF[name](x.astype(np.float64))).max()))
     assert worst <= 1.0
 
 
