@@ -9,10 +9,10 @@ conditions are flags feeding enable-masked writes or selects.  Results equal
 
 Two sets of programs
 --------------------
-*Byte-aligned formats* (``p % 8 == 0``: binary32, bfloat16) run the programs
-written the SIMD way, as a PixelFlow microcoder would (seed 5.1: an 8-bit ALU
-with an 8x8 multiplier and an enable flag; 6.1.3: floats are integer ops plus
-shifts):
+*Byte-aligned formats* (``p % 8 == 0``: binary32, bfloat16; for mul and div
+only with at most 8 exponent bits) run the programs written the SIMD way, as
+a PixelFlow microcoder would (seed 5.1: an 8-bit ALU with an 8x8 multiplier
+and an enable flag; 6.1.3: floats are integer ops plus shifts):
 
 * Layout: the significand is W = p/8 + 1 bytes -- the p bits in the top
   bytes, hidden bit on top, one whole guard byte below (round bit = bit 7,
@@ -57,9 +57,15 @@ shifts):
   then get the default-NaN bits OR-ed in; finally the first NaN operand,
   quieted, is moved in (enable-masked).
 
-*Other formats* run the generic programs below (any p and exponent width):
-same ideas with funnel shifts, ``W = ceil((p+3)/8)`` bytes and a guard field
-of ``8W - p >= 3`` bits:
+*Right-aligned formats* (``p % 8 != 0``, ``p <= 24``, at most 8 exponent
+bits: binary16, float<4,3>, ...) run the same byte-layout programs with the
+significand right-aligned (see "Right-aligned significands" below).
+
+*Other formats* (binary64, any with p > 24 and p % 8 != 0, any with p % 8 != 0
+and more than 8 exponent bits; mul and div of any with more than 8 exponent
+bits) run the generic programs below (any p and exponent width): same ideas
+with funnel shifts, ``W = ceil((p+3)/8)`` bytes and a guard field of
+``8W - p >= 3`` bits:
 
 * add/sub: order the operands by magnitude (one compare over the encodings),
   align the smaller by a variable right shift done in masked power-of-two
@@ -86,12 +92,10 @@ of ``8W - p >= 3`` bits:
 Wall-clock: multi-byte chains use the word-wide forms in ``alu`` (one call =
 ``len(word)`` byte micro-ops, same cycles) to keep Python overhead down.
 
-Cycle work for Table 2 (helper float-cycles-2; no cost-table entry changed)
----------------------------------------------------------------------------
-binary32 nearest-even, IEEE / flush-to-zero: add 417/403 -> 380/378, mul
-479/291 -> 461/254 (paper 308 / 204: add 1.23/1.23, mul 2.26/1.25); div
-795/565 -> 785/560 and sqrt 804/748 -> 802/746 from the shared pieces.  What
-changed:
+Where the cycles of the byte-layout programs are saved
+------------------------------------------------------
+(Current counts: ``fixedfloat.floating.table2_float_rows(fmt)``; the paper's
+binary32 column beside them: ``python -m reports table2``.)
 
 * add alignment (``_align8``): the small operand's guard byte is zero, so the
   bit steps (1, 2, 4) go first and lose nothing; only the byte steps collect
@@ -120,6 +124,61 @@ changed:
   no shared-shifter scheme we found brings it near 255, because the product
   must move left (subnormal operand) or right (tiny result) and a one-way
   shifter covering both needs a pre-offset word of 7+ bytes.
+
+Right-aligned significands (p % 8 != 0)
+---------------------------------------
+Formats with p % 8 != 0 and p <= 24 run the byte-layout programs with the same
+word, W = ceil(p/8) + 1 bytes, but the significand *right-aligned*: the p
+bits occupy bits [8, 8+p) (hidden bit at T = p + 7), the s = -p mod 8 bits
+above are zero, and the guard byte is still the whole byte 0, so the round
+boundary is still the byte boundary above it and the packing add chain
+``(e1 << m) + (R >> 8) + round_carry`` is unchanged except that e1 is
+funnel-shifted to bit m = p - 1 (whole bytes when m % 8 == 0).  Per program:
+
+* unpack: the exponent is funnelled down from bit m % 8 (and masked); the top
+  significand byte is the fraction bits plus the hidden bit (``and`` +
+  masked ``or``; a flag byte alone when m % 8 == 0).  Where the exponent
+  lies in the top byte, add reads it off the order-key byte (one shift, no
+  mask), and mul/div/sqrt build no key.
+* add/sub: the normaliser targets bit T; the sum's carry is bit T + 1 inside
+  the word (a compare on the top byte; a difference never reaches it), and
+  the 1-bit right shift brings in ``subf`` (0 where it shifts).  The
+  alignment cap is the least 2**k - 1 >= p + 2 (a small operand whose top
+  bit is at or below bit 5 rounds like any longer shift), e.g. 15 for
+  binary16 instead of 23: one byte step fewer.  With flush-to-zero that cap
+  no longer shifts a subnormal small operand out whole, so its P bytes are
+  zeroed by masked moves instead.
+* mul: one operand with its hidden bit on the top bit of its P bytes (IEEE:
+  the normalised operand, normalised to the top as before; its lz counts s
+  extra places, folded into the bias constant; ftz: operand a unpacked
+  left-aligned by one funnel per byte), the other right-aligned: the product
+  then has its top bit at 8(P-1) + T (+1), so R = acc[P-1:] exactly as in
+  the byte-aligned program.  Flush-to-zero with the sign on bit 7 of the top
+  byte (width % 8 == 0: binary16, 8-bit formats) runs ``_mul_raw_ftz``, the
+  raw-exponent scheme of ``_mul_b32_ftz``.  The IEEE denormaliser's cap is
+  the least 2**k - 1 >= p + 1.
+* div: IEEE normalises both operands to the top (the quotient only sees their
+  ratio), ftz divides the right-aligned ones; p + 2 quotient bits; R = Q << 6
+  puts quotient bit p+1 on bit T.
+* sqrt: the radicand is the p-bit integer significand (IEEE: normalised to
+  bit p-1); R = F << 6.  Small biases need care (decided per format, from
+  constants): with bias < p (float<3,4>, float<4,7>, float<5,15>, ...) the
+  square root of a subnormal can be subnormal, so IEEE sqrt runs the
+  denormaliser; otherwise, where a zero operand's e1 goes negative (its
+  normalisation takes every step: binary16, ...), the overflow test is
+  masked with "operand nonzero" (1 cycle).  The same bias < p rule holds
+  for the byte-aligned formats (float<4,7>, float<5,15>) and for the generic
+  sqrt (float<5,30>, ...); binary32, bfloat16 and binary64 have bias >= p.
+* compare/minmax/rint/convert are layout-free (rint runs add/sub and so
+  gets the new programs; convert still uses the generic round-pack).
+
+binary64 (p = 53) stays on the generic programs: ``_denorm8`` and the packing
+of products and quotients assume |e1| < 256 (at most 8 exponent bits), and
+the right-aligned layout is only set up for p <= 24.  For the same reason mul
+and div of the byte-aligned formats with 9..11 exponent bits (float<11,15>,
+...) run the generic programs.  tests/float/test_microcode_modes.py checks
+that each right-aligned format costs no more than the byte-aligned format of
+the same exponent width.
 """
 
 from __future__ import annotations
@@ -434,10 +493,12 @@ def _W(fmt):
     return (fmt.precision + 3 + 7) // 8
 
 
-# == byte-aligned programs (p % 8 == 0: binary32, bfloat16) ====================
-# Layout: a significand is W = p/8 + 1 bytes, hidden bit at the top bit, one
-# whole guard byte R[0] below the last significand bit (round bit = bit 7,
-# bits 0..6 sticky).  The exponent register holds e1 = biased exponent - 1
+# == byte-layout programs (p % 8 == 0: binary32, bfloat16; right-aligned: =====
+# == p % 8 != 0, p <= 24, exp_bits <= 8: binary16, ...) ==========================
+# Layout: a significand is W = ceil(p/8) + 1 bytes, hidden bit at bit
+# T = p + 7 (the top bit when p % 8 == 0; the s = -p mod 8 bits above it are
+# zero), one whole guard byte R[0] below the last significand bit (round bit =
+# bit 7, bits 0..6 sticky).  The exponent register holds e1 = biased exponent - 1
 # (0 for subnormals and zeros) as a 2-byte signed word, so the packed result
 # is the single add chain ``(e1 << m) + (R >> 8) + round_carry``: the hidden
 # bit carries into the exponent field, a subnormal (hidden bit 0, e1 = 0)
@@ -458,6 +519,28 @@ def _select1(f, a, b):
 
 def _aligned(fmt: FloatFormat) -> bool:
     return fmt.precision % 8 == 0
+
+
+def _byte_layout(fmt: FloatFormat, wide=True) -> bool:
+    """Formats run by the byte-layout programs: p % 8 == 0, or p <= 24 with at
+    most 8 exponent bits (binary16, ...: the significand right-aligned, see
+    "Right-aligned significands" above).  ``wide=False`` (mul, div): at most 8
+    exponent bits in every case -- ``_denorm8`` and the packing of a product
+    or quotient assume |e1| < 256, and byte-aligned formats with 9..11
+    exponent bits gave wrong results there; they run the generic programs."""
+    if fmt.exp_bits > 8:
+        return wide and _aligned(fmt)
+    return _aligned(fmt) or fmt.precision <= 24
+
+
+def _spare(fmt: FloatFormat) -> int:
+    """s: the zero bits above the hidden bit in the top significand byte."""
+    return -fmt.precision % 8
+
+
+def _cap(need: int) -> int:
+    """The smallest all-ones shift cap >= ``need`` (a binary step count)."""
+    return (1 << need.bit_length()) - 1
 
 
 def _lt_pow2(R, t, K):
@@ -488,21 +571,38 @@ def _key_const(v, fmt):
     return b
 
 
-def _unpack8(bits, fmt: FloatFormat, K, e1=True):
+def _unpack8(bits, fmt: FloatFormat, K, e1=True, left=False, key=False):
     """Exponent field ``ef``, flags ``nze`` (ef != 0) and ``sp`` (ef all ones),
     ``e1`` = ef - nze, the significand ``sig`` (W bytes, byte 0 the zero guard
-    byte), the top encoding byte ``top`` (holds the sign) and an order key
+    byte, hidden bit at bit p-1 of sig[1:]; with ``left`` at the top bit of
+    sig[1:] instead), ``hb`` the hidden bit's value in the top byte, the top
+    encoding byte ``top`` (holds the sign) and, with ``key``, an order key
     (bytes whose unsigned order is the order of the magnitudes)."""
     nb, m, eb = fmt.nbytes, fmt.man_bits, fmt.exp_bits
-    j = m // 8                                   # byte with the exponent lsb at bit 7
+    j, r = divmod(m, 8)                          # exponent lsb: byte j, bit r
     X = _planes(bits, nb)
     u = _U()
     u.X, u.top = X, X[-1]
     EB = (eb + 7) // 8
-    ef = [alu.funnel(X[j + 1 + i] if j + 1 + i < nb else K(0), X[j + i], 7) for i in range(EB)]
-    rest = eb - 8 * (EB - 1)
-    if rest < 8:
-        ef[-1] = alu.and_(ef[-1], K((1 << rest) - 1))
+    shape = _key_shape(fmt)
+    tb = (fmt.width - 1) % 8
+    kt = None
+    if key and shape == "shl":
+        kt = alu.funnel(X[-1], K(0), 7)
+    elif key and shape == "and":
+        kt = alu.and_(X[-1], K((1 << tb) - 1))
+    if kt is not None and EB == 1 and j == nb - 1:
+        # the exponent lies in the top byte: the key byte is it without the
+        # sign, so one shift reads it off
+        sh = r + (shape == "shl")
+        ef = [kt if sh == 0 else alu.funnel(K(0), kt, sh)]
+    else:
+        ef = [X[j + i] if r == 0 else
+              alu.funnel(X[j + 1 + i] if j + 1 + i < nb else K(0), X[j + i], r)
+              for i in range(EB)]
+        rest = eb - 8 * (EB - 1)
+        if rest < 8:
+            ef[-1] = alu.and_(ef[-1], K((1 << rest) - 1))
     if EB == 1:
         u.sp = _cmp(K(fmt.exp_mask - 1), ef[0], K.f0())     # ef > mask - 1
         u.nze = _cmp(K(0), ef[0], u.sp)                      # ef > 0 (sp lanes: ef > 0)
@@ -522,16 +622,22 @@ def _unpack8(bits, fmt: FloatFormat, K, e1=True):
             y, b = alu.sub(x, K(0), b)
             e1.append(y)
         u.e1 = e1 + [K(0)] if EB == 1 else e1
-    u.sig = [K(0)] + X[:j] + [alu.or_masked(u.nze, X[j], K(0x80))]
-    shape = _key_shape(fmt)
-    tb = (fmt.width - 1) % 8
-    if shape == "ef":
-        kt = ef[0]
-    elif shape == "shl":
-        kt = alu.funnel(X[-1], K(0), 7)
+    if r == 7:
+        u.sig, u.hb = [K(0)] + X[:j] + [alu.or_masked(u.nze, X[j], K(0x80))], 0x80
+    elif left:
+        # (X[i]:X[i-1]) >> (r+1): the fraction moved to the top; the exponent
+        # lsb lands on bit 7 and becomes the hidden bit (ef = 0: it is 0)
+        lo = [K(0)] + X[:j]
+        sig = [alu.funnel(X[i], lo[i], r + 1) for i in range(j + 1)]
+        sig[-1] = alu.or_masked(u.nze, sig[-1], K(0x80))
+        u.sig, u.hb = [K(0)] + sig, 0x80
+    elif r == 0:
+        u.sig, u.hb = [K(0)] + X[:j] + [u.nze], 1       # the flag is a 0/1 byte
     else:
-        kt = alu.and_(X[-1], K((1 << tb) - 1))
-    u.key = X[:-1] + [kt]
+        t = alu.and_(X[j], K((2 << r) - 1))              # fraction + exponent lsb
+        u.sig, u.hb = [K(0)] + X[:j] + [alu.or_masked(u.nze, t, K(1 << r))], 1 << r
+    if key:
+        u.key = X[:-1] + [ef[0] if shape == "ef" else kt]
     return u
 
 
@@ -542,7 +648,7 @@ def _isnan8(u, fmt, K, seed=None):
     c = K.f0() if seed is None else seed
     for x in u.sig[1:-1]:
         c = _cmp(K(0), x, c)
-    return alu.flag_and(u.sp, _cmp(K(0x80), u.sig[-1], c))
+    return alu.flag_and(u.sp, _cmp(K(u.hb), u.sig[-1], c))
 
 
 def _rows(word, K):
@@ -579,21 +685,23 @@ def _shr8(S, amt, K, nbits):
     return S
 
 
-def _norm8(R, K, maxshift, room=None, seed=None):
-    """Shift R left until its top bit is set, at most ``maxshift`` places in
+def _norm8(R, K, maxshift, room=None, seed=None, nbits=None):
+    """Shift R left until its top bit (bit ``nbits`` - 1, default the word's
+    top bit; the bits above it must be 0) is set, at most ``maxshift`` places in
     all (binary masked steps); with ``room`` (a byte) each step also needs
     room >= its size and takes it from room.  ``seed`` (default a cleared
     flag): the borrow-in of the zero tests and the bit shifted in, a flag that
     is 1 only in lanes whose result the caller discards.  Returns (R, step
     flags, room)."""
     W = len(R)
+    nbits = 8 * W if nbits is None else nbits
     A, known0 = _rows(R, K)
     flags = []
     for k in _steps(maxshift):
         if seed is None:
-            f = _lt_pow2(list(A), 8 * W - k, K)
+            f = _lt_pow2(list(A), nbits - k, K)
         else:
-            q, r = divmod(8 * W - k, 8)
+            q, r = divmod(nbits - k, 8)
             f = alu.compare_chain(list(A[q:]), [K(1 << r)] + [K(0)] * (W - q - 1), seed)
         if room is not None:
             ok = _cmp(K(k - 1), room, K.f0())           # k - 1 < room
@@ -648,36 +756,43 @@ def _sflag(sgn, K):
 
 
 def _pack8(sgn, e1, R, fmt, mode, ftz, K, zero=None, force_inf=None, force_ovf=None,
-           exact_tiny=False):
+           exact_tiny=False, keep_ovf=None):
     """Encoding of (-1)**s * R * 2**(e1 + 1 - bias - (8W-1)), rounded.
 
     ``sgn``: a byte holding only the sign bit.  With ``ftz`` e1 may be
     negative: results tiny after rounding become signed zeros.  ``zero``:
     lanes forced to signed zero; ``force_inf``: lanes whose overflow result is
-    infinity in every mode (e1 must be huge there)."""
+    infinity in every mode (e1 must be huge there); ``keep_ovf``: the lanes
+    where the e1 overflow test counts (elsewhere e1 may be negative)."""
     nb, m, W = fmt.nbytes, fmt.man_bits, len(R)
-    j = m // 8
+    j, r = divmod(m, 8)
     tb = (fmt.width - 1) % 8
     directed = mode in ("up", "down", "zero", "half_up")
     sflag = _sflag(sgn, K) if directed else None
     rc = _round_carry8(R[0], R[1], sflag, mode, K)
     ext = alu.sign(e1[1]) if nb - j > 3 else K(0)
     ee = list(e1) + [ext]
-    E = [K(0)] * j + [alu.funnel(e1[0], K(0), 1)]
-    for i in range(j + 1, nb):
-        E.append(alu.funnel(ee[i - j] if i - j < len(ee) else ext, ee[i - j - 1], 1))
+    if r == 0:                                   # e1 << m: whole bytes
+        E = [K(0)] * j + [ee[i - j] if i - j < len(ee) else ext for i in range(j, nb)]
+    else:
+        E = [K(0)] * j + [alu.funnel(e1[0], K(0), 8 - r)]
+        for i in range(j + 1, nb):
+            E.append(alu.funnel(ee[i - j] if i - j < len(ee) else ext, ee[i - j - 1], 8 - r))
     out, _ = alu.add_chain([R[i + 1] if i + 1 < W else K(0) for i in range(nb)], E, rc)
     mx = fmt.exp_mask - 1
     if e1[1] is K(0) and mx < 0xFF:
         ovf = _cmp(K(mx - 1), e1[0], K.f0())          # e1 > mx - 1
     else:
         ovf = alu.flag_not(alu.compare_chain(list(e1), [K(mx & 0xFF), K(mx >> 8)], K.f0()))
-    if force_ovf is not None:
-        ovf = alu.flag_or(ovf, force_ovf)
+    if keep_ovf is not None:
+        ovf = alu.flag_and(ovf, keep_ovf)
     zf = zero
     if ftz:
         neg = alu.flag_from(alu.sign(e1[1]))
         ovf = alu.flag_and(ovf, alu.flag_not(neg))
+    if force_ovf is not None:            # after the tiny test: forced lanes may have any e1
+        ovf = alu.flag_or(ovf, force_ovf)
+    if ftz:
         if exact_tiny:
             tiny = neg          # tiny results are exact (no rounding can lift them)
         else:
@@ -733,10 +848,19 @@ def _e_hi_huge(e1, f, K):
     return [e1[0], alu.move_masked(f, K(0x7F), e1[1])]
 
 
-def _denorm8(R, e1, K):
-    """IEEE: e1 < 0 -> shift R right by -e1 (sticky), e1 = 0."""
+def _denorm_cap(fmt):
+    """``_denorm8``'s cap: 8W - 1 (byte-aligned), else the least all-ones
+    cap >= p + 1 (the hidden bit at p + 7)."""
+    p = fmt.precision
+    return 8 * (p // 8 + 1) - 1 if _aligned(fmt) else _cap(p + 1)
+
+
+def _denorm8(R, e1, K, C=None):
+    """IEEE: e1 < 0 -> shift R right by -e1 (sticky), e1 = 0.  ``C``: the
+    shift cap (default 8W - 1); any cap with (top bit of R) - C <= 6 leaves a
+    nonzero R below the round bit, which rounds like any longer shift."""
     W = len(R)
-    C = 8 * W - 1
+    C = 8 * W - 1 if C is None else C
     neg = alu.flag_from(alu.sign(e1[1]))
     # callers' e1 > -256 (mul, div: |e1| < 256), so -e1 is its low byte negated
     t, _ = alu.sub(K(0), e1[0], K.f0())
@@ -749,16 +873,21 @@ def _denorm8(R, e1, K):
 
 def _addsub8(a_bits, b_bits, fmt, mode, ftz, negate_b):
     K = _K(len(a_bits))
-    W = fmt.precision // 8 + 1
+    p, sp_ = fmt.precision, _spare(fmt)
+    P = (p + 7) // 8
+    W = P + 1
+    T = 8 * W - 1 - sp_                        # the hidden bit's place
     tb = (fmt.width - 1) % 8
-    A, B = _unpack8(a_bits, fmt, K), _unpack8(b_bits, fmt, K)
+    A, B = _unpack8(a_bits, fmt, K, key=True), _unpack8(b_bits, fmt, K, key=True)
     btop = alu.xor(B.top, K(1 << tb)) if negate_b else B.top
     swap = _lt(A.key, B.key, K)
     if ftz:
         # flush-to-zero without zeroing operand bytes: a subnormal small
         # operand is shifted out whole (no hidden bit, so nothing survives a
-        # full-width shift) with its sticky suppressed; a subnormal big
-        # operand means both are: the result is a zero (forced below)
+        # full-width shift) with its sticky suppressed (right-aligned formats,
+        # whose cap is below T: its bytes are zeroed instead, see ``flush``);
+        # a subnormal big operand means both are: the result is a zero
+        # (forced below)
         keep_s = _select1(swap, A.nze, B.nze)          # small operand is normal
         big_z = alu.flag_not(_select1(swap, B.nze, A.nze))
     sig_b, sig_s = _sel(swap, B.sig, A.sig), _sel(swap, A.sig, B.sig)
@@ -776,30 +905,41 @@ def _addsub8(a_bits, b_bits, fmt, mode, ftz, negate_b):
         d = [alu.sub(e_b[0], e_s[0], K.f0())[0], K(0)]
     else:
         d, _ = _sub(e_b, e_s, K)
-    C = 8 * W - 1
+    # shift cap: the small operand's top bit at or below bit 5 of the guard
+    # byte (T - C <= 5) rounds like any longer shift (sticky only)
+    C = 8 * W - 1 if sp_ == 0 else _cap(p + 2)
     big = _lt(K.word(C, 2), d, K) if d[1] is not K(0) else _cmp(K(C), d[0], K.f0())
     full = alu.flag_or(big, spec)
-    if ftz:
+    flush = ftz and C < T       # a C-place shift leaves a subnormal's bits: zero them
+    if ftz and not flush:
         full = alu.flag_or(full, alu.flag_not(keep_s))
+    elif flush:
+        sig_s = sig_s[:1] + _mmove(alu.flag_not(keep_s), [K(0)] * P, sig_s[1:])
     amt = _select1(full, K(C), d[0])
     sig_s = _align8(sig_s, amt, K, C.bit_length(), spec,   # spec lanes: overridden
-                    keep=keep_s if ftz else None)
+                    keep=keep_s if ftz and not flush else None)
     R, c = _add(sig_b, alu.xor_word(sig_s, mask), subf)
-    ovf = alu.flag_and(c, alu.flag_not(subf))
-    R, cin = alu.shift1_masked_word(ovf, R, ovf, left=False, bits=1)
+    if sp_ == 0:
+        ovf = alu.flag_and(c, alu.flag_not(subf))
+        R, cin = alu.shift1_masked_word(ovf, R, ovf, left=False, bits=1)
+    else:
+        # the carry lands on bit T+1 inside the word (a difference stays below
+        # it); the bit shifted in is subf, 0 where ovf (spec lanes: overridden)
+        ovf = _cmp(K((1 << (p % 8)) - 1), R[-1], spec)
+        R, cin = alu.shift1_masked_word(ovf, R, subf, left=False, bits=1)
     R[0] = alu.or_(R[0], cin)
     e0, c2 = alu.add(e_b[0], K(0), ovf)
     e1 = [e0, K(0) if e_b[1] is K(0) else alu.add(e_b[1], K(0), c2)[0]]
-    p = fmt.precision
+    nbits = T + 1
     if ftz:
-        R, flags, _ = _norm8(R, K, p, seed=spec)       # spec lanes: overridden
+        R, flags, _ = _norm8(R, K, p, seed=spec, nbits=nbits)   # spec lanes: overridden
         e1, _ = _sub(e1, [_count(flags, K), K(0)], K)
         zr = _cmp(R[-1], K(1), spec)                   # top byte 0: exact zero
         zr = alu.flag_and(alu.flag_or(zr, big_z), alu.flag_not(spec))
     elif e1[1] is K(0):
         # the room cap works on e1 itself (a byte here); spec lanes are
         # overridden, so spec seeds the compare chains
-        R, e0 = _norm8_room(R, e1[0], K, p, spec)
+        R, e0 = _norm8_room(R, e1[0], K, p, spec, nbits)
         # R < 1: exact zero (spec lanes may have shifted: keep them out)
         zr = alu.compare_chain(R, [K(1)] + [K(0)] * (W - 1), spec)
         zr = alu.flag_and(zr, alu.flag_not(spec))
@@ -814,7 +954,7 @@ def _addsub8(a_bits, b_bits, fmt, mode, ftz, negate_b):
             bigr = _lt(K.word(S, 2), e1, K)
             room0 = _select1(bigr, K(S), e1[0])
             base, _ = _sub(e1, [room0, K(0)], K)
-        R, flags, room = _norm8(R, K, p, room0)
+        R, flags, room = _norm8(R, K, p, room0, nbits=nbits)
         if base[1] is K(0):
             e1 = [alu.add(base[0], room, K.f0())[0], K(0)]
         else:
@@ -848,22 +988,31 @@ def _mul8(a_bits, b_bits, fmt, mode, ftz):
     K = _K(len(a_bits))
     if ftz and _b32(fmt):
         return _mul_b32_ftz(a_bits, b_bits, fmt, mode, K)
-    W = fmt.precision // 8 + 1
-    P = W - 1
-    A, B = _unpack8(a_bits, fmt, K, not ftz), _unpack8(b_bits, fmt, K, not ftz)
+    if ftz and _raw_right(fmt):
+        return _mul_raw_ftz(a_bits, b_bits, fmt, mode, K)
+    p, sp_ = fmt.precision, _spare(fmt)
+    P = (p + 7) // 8
+    W = P + 1
+    # one operand with its hidden bit on the top bit of P bytes (the
+    # normalised one, or a left-aligned unpack), the other right-aligned:
+    # the product's top bit is then 8(P-1) + T (+1), so R is acc[P-1:] as in
+    # the byte-aligned case
+    A = _unpack8(a_bits, fmt, K, not ftz, left=ftz)
+    B = _unpack8(b_bits, fmt, K, not ftz)
     sgn = _sign_of(alu.xor(A.top, B.top), fmt, K)
     sa, sb = A.sig[1:], B.sig[1:]
     lz = None
     if not ftz:
         # only one operand can need normalising for a representable product:
-        # normalise b's significand if a is normal, else a's
+        # normalise b's significand if a is normal, else a's (to the top bit
+        # of its P bytes: lz counts s extra places, folded into cst)
         N, O = _sel(A.nze, sb, sa), _sel(A.nze, sa, sb)
         N, flags, _ = _norm8(N, K, 8 * P - 1)
         lz = _count(flags, K)
     else:
         N, O = sa, sb
     acc = _mac_rows(N, O, K)
-    f = _cmp(acc[-1], K(0x80), K.f0())           # top product bit clear
+    f = _cmp(acc[-1], K(0x80 >> sp_), K.f0())    # top product bit clear
     low = acc[:P - 1]                             # below the guard byte: sticky only
     st = _or_all(low) if low else None
     R, _ = alu.shift1_masked_word(f, acc[P - 1:], K.f0(), left=True, bits=1)
@@ -874,11 +1023,14 @@ def _mul8(a_bits, b_bits, fmt, mode, ftz):
     spec = alu.flag_or(A.sp, B.sp)
     lo, c = alu.add(ea[0], eb[0], K.f0())
     hi = c if (ea[1] is K(0) and eb[1] is K(0)) else alu.add(ea[1], eb[1], c)[0]
-    cst = (fmt.bias - (0 if ftz else 2)) & 0xFFFF
-    fold = lz is not None and cst >> 8 == 0 and cst + 8 * P - 1 < 256
+    cs = fmt.bias - (0 if ftz else 2 + sp_)
+    cst = cs & 0xFFFF
+    # cst + lz lies in [cs + s, cs + 8P - 1] (lz >= s: the hidden bit starts at p-1)
+    fold = lz is not None and cs + sp_ >= 0 and cs + 8 * P - 1 < 256
     if fold:                   # subtract cst + lz in one chain (spec lanes: e1 forced below)
         cl, _ = alu.add(K(cst), lz, spec)
         lo, b = alu.sub(lo, cl, f)
+        cst = 0
     else:
         lo, b = alu.sub(lo, K(cst & 0xFF), f)
     hi, _ = alu.sub(hi, K(cst >> 8), b)
@@ -889,7 +1041,7 @@ def _mul8(a_bits, b_bits, fmt, mode, ftz):
         # N is normalised, so a nonzero product has a bit at or above 8(P-1)
         zero = _lt_pow2(acc[P - 1:], 0, K)
         e1 = _e_hi_huge(e1, spec, K)
-        R, e1 = _denorm8(R, e1, K)
+        R, e1 = _denorm8(R, e1, K, _denorm_cap(fmt))
     else:
         zero = alu.flag_or(alu.flag_not(A.nze), alu.flag_not(B.nze))
         e1 = _e_hi_huge(e1, spec, K)
@@ -902,9 +1054,11 @@ def _mul8(a_bits, b_bits, fmt, mode, ftz):
 
 def _div8(a_bits, b_bits, fmt, mode, ftz):
     K = _K(len(a_bits))
-    p = fmt.precision
-    W = p // 8 + 1
-    P = W - 1
+    p, sp_ = fmt.precision, _spare(fmt)
+    P = (p + 7) // 8
+    W = P + 1
+    # IEEE: both significands normalised to the top bit of P bytes; ftz: both
+    # right-aligned (hidden bit at p-1): either way the same quotient
     A, B = _unpack8(a_bits, fmt, K, not ftz), _unpack8(b_bits, fmt, K, not ftz)
     sgn = _sign_of(alu.xor(A.top, B.top), fmt, K)
     sa, sb = A.sig[1:], B.sig[1:]
@@ -937,8 +1091,9 @@ def _div8(a_bits, b_bits, fmt, mode, ftz):
     back = [alu.move_masked(nonneg, K(0), y) for y in sb]
     rb, _ = _add(r, back, K.f0())
     sticky = alu.flag_not(_lt_pow2(rb, 0, K))
-    R = _shl(Q, 8 * W - 2 - p, W, K)            # quotient bit p+1 -> top bit
-    f = _cmp(R[-1], K(0x80), K.f0())
+    T = 8 * W - 1 - sp_
+    R = _shl(Q, T - 1 - p, W, K)                # quotient bit p+1 -> bit T (6 places)
+    f = _cmp(R[-1], K(0x80 >> sp_), K.f0())
     R, _ = alu.shift1_masked_word(f, R, K.f0(), left=True, bits=1)
     R[0] = alu.or_masked(sticky, R[0], K(1))
     # e1 = ea1 - eb1 + bias - 1 - f
@@ -948,7 +1103,7 @@ def _div8(a_bits, b_bits, fmt, mode, ftz):
     inf_res = alu.flag_or(A.sp, zero_b)
     e1 = _e_hi_huge(e1, inf_res, K)
     if not ftz:
-        R, e1 = _denorm8(R, e1, K)
+        R, e1 = _denorm8(R, e1, K, _denorm_cap(fmt))
     out = _pack8(sgn, e1, R, fmt, mode, ftz, K, zero=zero_res, force_inf=inf_res)
     invalid = alu.flag_or(alu.flag_and(zero_a, zero_b), alu.flag_and(A.sp, B.sp))
     out = _invalid8(out, invalid, fmt, K)
@@ -985,16 +1140,19 @@ def _sqrt_digits(V, Kr, K):
 
 def _sqrt8(a_bits, fmt, mode, ftz):
     K = _K(len(a_bits))
-    p = fmt.precision
-    W = p // 8 + 1
-    P = W - 1
+    p, sp_ = fmt.precision, _spare(fmt)
+    P = (p + 7) // 8
+    W = P + 1
     A = _unpack8(a_bits, fmt, K, not ftz)
-    sa = A.sig[1:]
+    sa = A.sig[1:]                               # the p-bit integer significand
     e1 = A.e1 if not ftz else A.ef               # ftz: e1 + 1 = ef (normal lanes)
     if not ftz:
-        sa, fa, _ = _norm8(sa, K, 8 * P - 1)
+        sa, fa, _ = _norm8(sa, K, p - 1, nbits=p)
         e1, _ = _sub(e1, [_count(fa, K), K(0)], K)
-        zero_a = alu.flag_not(alu.flag_from(alu.sign(sa[-1])))
+        if sp_ == 0:
+            zero_a = alu.flag_not(alu.flag_from(alu.sign(sa[-1])))
+        else:
+            zero_a = _cmp(sa[-1], K(0x80 >> sp_), K.f0())
     else:
         zero_a = alu.flag_not(A.nze)
     # unbiased exponent ue = e1 + 1 - bias; odd -> significand doubled
@@ -1009,18 +1167,32 @@ def _sqrt8(a_bits, fmt, mode, ftz):
     back = [alu.move_masked(q, K(0), y) for y in F]
     vb, _ = _add(V, back, alu.flag_not(q))
     sticky = alu.flag_not(_lt_pow2(vb, 0, K))
-    R = _shl(F, 8 * W - 1 - Kr, W, K)           # F = 2*root: root bit Kr-1 -> top bit
+    R = _shl(F, 8 * W - 1 - sp_ - Kr, W, K)     # F = 2*root: root bit Kr-1 -> bit T
     R[0] = alu.or_masked(sticky, R[0], K(1))
     # result e1 = floor(ue / 2) + bias - 1
     h = [alu.funnel(ue[1], ue[0], 1), alu.funnel(alu.sign(ue[1]), ue[1], 1)]
     cst = (fmt.bias - 1) & 0xFFFF
     e1, _ = _add(h, [K(cst & 0xFF), K(cst >> 8)], K.f0())
+    # small-exponent formats (bias < p or so): the e1 of a zero operand (its
+    # normalisation shifted every step) or of a subnormal result is negative
+    b = fmt.bias
+    e1_zero = ((1 - b - sum(_steps(p - 1))) >> 1) + b - 1
+    e1_sub = ((1 - b - (p - 1)) >> 1) + b - 1       # the smallest subnormal's root
+    denorm = not ftz and e1_sub < 0
+    keep = None
+    nza = alu.flag_not(zero_a)
+    if not ftz and not denorm and e1_zero < 0:
+        keep = nza                     # a zero operand's negative e1: no overflow
     neg = alu.flag_and(alu.flag_from(alu.sign(A.top)) if (fmt.width - 1) % 8 == 7
-                       else _bit(A.top, (fmt.width - 1) % 8, K), alu.flag_not(zero_a))
+                       else _bit(A.top, (fmt.width - 1) % 8, K), nza)
     inf_res = alu.flag_or(A.sp, neg)
     e1 = _e_hi_huge(e1, inf_res, K)
-    sgn = alu.move_masked(alu.flag_not(zero_a), K(0), _sign_of(A.top, fmt, K))
-    out = _pack8(sgn, e1, R, fmt, mode, ftz, K, zero=zero_a, force_inf=inf_res)
+    if denorm:
+        R, e1 = _denorm8(R, e1, K, _denorm_cap(fmt))
+    sgn = alu.move_masked(nza if keep is not None else alu.flag_not(zero_a), K(0),
+                          _sign_of(A.top, fmt, K))
+    out = _pack8(sgn, e1, R, fmt, mode, ftz, K, zero=zero_a, force_inf=inf_res,
+                 keep_ovf=keep)
     out = _invalid8(out, neg, fmt, K)
     out = _nan_out8(out, A, None, fmt, K)
     return _unplanes(out)
@@ -1036,7 +1208,7 @@ def sub(a_bits, b_bits, fmt, mode, ftz=False):
 
 
 def _addsub(a_bits, b_bits, fmt, mode, ftz, negate_b):
-    if _aligned(fmt):
+    if _byte_layout(fmt):
         return _addsub8(a_bits, b_bits, fmt, mode, ftz, negate_b)
     K = _K(len(a_bits))
     nb, W = fmt.nbytes, _W(fmt)
@@ -1083,7 +1255,7 @@ def _norm_input(u, W, K, ftz):
 
 
 def mul(a_bits, b_bits, fmt, mode, ftz=False):
-    if _aligned(fmt):
+    if _byte_layout(fmt, wide=False):
         return _mul8(a_bits, b_bits, fmt, mode, ftz)
     K = _K(len(a_bits))
     P, W = (fmt.precision + 7) // 8, _W(fmt)
@@ -1120,7 +1292,7 @@ def mul(a_bits, b_bits, fmt, mode, ftz=False):
 
 
 def div(a_bits, b_bits, fmt, mode, ftz=False):
-    if _aligned(fmt):
+    if _byte_layout(fmt, wide=False):
         return _div8(a_bits, b_bits, fmt, mode, ftz)
     K = _K(len(a_bits))
     p = fmt.precision
@@ -1173,7 +1345,7 @@ def _shift_in(Q, bit):
 
 
 def sqrt(a_bits, fmt, mode, ftz=False):
-    if _aligned(fmt):
+    if _byte_layout(fmt):
         return _sqrt8(a_bits, fmt, mode, ftz)
     K = _K(len(a_bits))
     p = fmt.precision
@@ -1196,7 +1368,8 @@ def sqrt(a_bits, fmt, mode, ftz=False):
     # result exponent: floor(ue / 2) + bias  (arithmetic shift of a 2-byte word)
     h = [alu.funnel(ue[1], ue[0], 1), alu.funnel(alu.sign(ue[1]), ue[1], 1)]
     e, _ = _add(h, K.word(fmt.bias, 2), K.f0())
-    out = _round_pack(K.f0(), e, R, fmt, mode, ftz, False, K)
+    # bias < p: the square root of a subnormal can be subnormal (denormalise)
+    out = _round_pack(K.f0(), e, R, fmt, mode, ftz, fmt.bias < p, K)
     nb = fmt.nbytes
     out = _sel(alu.flag_or(A.zero, A.inf), A.X if not ftz else _put_sign(
         _sel(A.zero, K.word(0, nb), A.X), A.sf, fmt, K), out)
@@ -1295,7 +1468,15 @@ def minmax(a_bits, b_bits, fmt, op, ftz=False):
 def rint(a_bits, fmt, mode, ftz=False):
     """Round to integral in ``mode``: t = (x + c) - c with c = copysign(2**(p-1), x),
     the add rounded in ``mode`` (ulp 1 there), the subtract exact; the sign of x
-    is OR-ed back (zero results keep it).  |x| >= 2**(p-1) and inf: x; NaN: quieted."""
+    is OR-ed back (zero results keep it).  |x| >= 2**(p-1) and inf: x; NaN: quieted.
+    Formats too narrow for the sum (x + c can reach 2**p, so 2**p must be finite: not so
+    when bias + p >= the all-ones exponent, as in float<2,3>, float<3,4>, ...) convert to ``_rint_format(fmt)`` (same significand, exponent range
+    wide enough), round there and convert back: exact, except that an integral value
+    above the largest finite number overflows as in any rounding (to +-inf)."""
+    if fmt.bias + fmt.precision >= fmt.exp_mask:
+        wide = _rint_format(fmt)
+        w = rint(convert(a_bits, fmt, wide, mode, ftz), wide, mode, ftz)
+        return convert(w, wide, fmt, mode, ftz)
     K = _K(len(a_bits))
     nb = fmt.nbytes
     A = _classify(a_bits, fmt, K, ftz)
@@ -1313,6 +1494,15 @@ def rint(a_bits, fmt, mode, ftz=False):
     out = _sel(big, X, T)
     out = _sel(A.nan, _quiet(X, fmt, K), out)
     return _unplanes(out)
+
+
+def _rint_format(fmt: FloatFormat) -> FloatFormat:
+    """The format ``rint`` rounds a too-narrow ``fmt`` in: same fraction bits, the fewest
+    exponent bits (more than fmt's) whose range holds 2**p as a finite number."""
+    e = fmt.exp_bits + 1
+    while (1 << (e - 1)) - 1 + fmt.precision >= (1 << e) - 1:
+        e += 1
+    return FloatFormat(e, fmt.man_bits)
 
 
 def convert(bits, src: FloatFormat, dst: FloatFormat, mode: str, ftz=False):
@@ -1529,7 +1719,7 @@ def _align8(S, amt, K, nbits, fill=None, keep=None):
     return S
 
 
-def _norm8_room(R, e1, K, maxshift, borrow):
+def _norm8_room(R, e1, K, maxshift, borrow, nbits=None):
     """Shift R left until its top bit is set or the one-byte exponent ``e1``
     would go below 0 (binary masked steps: a step of k is taken where the top
     k bits are zero and e1 >= k, and takes k from e1).  That is a shift of
@@ -1538,12 +1728,122 @@ def _norm8_room(R, e1, K, maxshift, borrow):
     the compare chains and is the bit shifted in, instead of a cleared flag;
     where it is 1, R and e1 come out as garbage).  Returns (R, e1)."""
     W = len(R)
+    nbits = 8 * W if nbits is None else nbits      # the top bit's place + 1
     A, known0 = _rows(R, K)
     for k in _steps(maxshift):
-        q, r = divmod(8 * W - k, 8)
+        q, r = divmod(nbits - k, 8)
         tz = alu.compare_chain(list(A[q:]), [K(1 << r)] + [K(0)] * (W - q - 1), borrow)
         ok = _cmp(K(k), e1, tz)                      # k < e1 + tz: e1 >= k where tz
         f = alu.flag_and(tz, ok)
         e1, _ = alu.sub_masked(f, e1, K(k - 1), f)   # e1 - (k-1) - 1 where f
         A, known0 = _left_step(f, A, known0, k, borrow, K)
     return list(A), e1
+
+
+# == right-aligned mul with flush-to-zero, sign on bit 7 (binary16, ...) =========
+# ``_mul_b32_ftz``'s raw-exponent scheme for a right-aligned format whose width
+# is a multiple of 8 (so the exponent sits in the top byte under the sign:
+# j = nb - 1, exp_bits <= 7).  With s = efa + efb + nf the packed word
+# ``(s << m) + (R >> 8) + round_carry`` is the encoding plus 2**(width-2), and
+# its top exp_bits+1 bits v' are the biased result exponent F plus
+# 2**(exp_bits-1), in [3, 2**(exp_bits+1) - 1] for operand fields 1..mask-1:
+# no wrap, so tiny (F <= 0) and overflow (F >= mask) are one compare each on
+# the top byte.  Operand a is unpacked left-aligned (hidden bit on top of its
+# P bytes) and b right-aligned, so R is the product bytes from P-1 up.
+def _raw_right(fmt) -> bool:
+    return _byte_layout(fmt) and not _aligned(fmt) and fmt.width % 8 == 0
+
+
+def _raw_unpack_r(bits, fmt, K, left, sp_borrow=None):
+    """Planes X, the top byte without the sign ``t`` (= ef << r | the top
+    fraction bits), ef, sp (ef all ones), z (ef == 0), the significand (P
+    bytes, hidden bit set unconditionally; ``left``: on the top bit, else on
+    bit p-1), ``hb`` its value in the top byte.  ``sp_borrow`` (default a
+    cleared flag): the sp compare's borrow-in; the other operand's sp makes sp
+    also 1 where that is set and t == (mask << r) - 1, which no caller sees
+    (z and the NaN test read t, not sp)."""
+    nb = fmt.nbytes
+    j, r = divmod(fmt.man_bits, 8)                    # j == nb - 1
+    u = _U()
+    u.X = X = _planes(bits, nb)
+    u.top = X[-1]
+    u.t = alu.and_(X[j], K(0x7F))
+    u.ef = u.t if r == 0 else alu.funnel(K(0), u.t, r)
+    u.sp = _cmp(K((fmt.exp_mask << r) - 1), u.t, K.f0() if sp_borrow is None else sp_borrow)
+    u.z = _cmp(u.t, K(1 << r), u.sp)                  # t < 2**r + sp: ef == 0
+    if left:
+        lo = [K(0)] + X[:j]
+        sig = [alu.funnel(X[i], lo[i], r + 1) for i in range(j + 1)]
+        sig[-1] = alu.or_(sig[-1], K(0x80))
+        u.sig, u.hb = sig, 0x80
+    elif r == 0:
+        u.sig, u.hb = X[:j] + [K(1)], 1
+    else:
+        u.sig = X[:j] + [alu.or_(alu.and_(X[j], K((1 << r) - 1)), K(1 << r))]
+        u.hb = 1 << r
+    return u
+
+
+def _raw_isnan_r(u, fmt, K):
+    """(t : X[j-1] ... X[0]) > (mask << r : 0 ...): ef all ones and fraction
+    != 0, exact whatever sp says; the chain starts from z (0 where ef > 0)."""
+    j, r = divmod(fmt.man_bits, 8)
+    c = u.z
+    for x in u.X[:j]:
+        c = _cmp(K(0), x, c)
+    return _cmp(K(fmt.exp_mask << r), u.t, c)
+
+
+def _mul_raw_ftz(a_bits, b_bits, fmt, mode, K):
+    nb, m, eb = fmt.nbytes, fmt.man_bits, fmt.exp_bits
+    j, r = divmod(m, 8)
+    P = j + 1
+    A = _raw_unpack_r(a_bits, fmt, K, True)
+    B = _raw_unpack_r(b_bits, fmt, K, False, A.sp)
+    sgn = alu.sign(alu.xor(A.top, B.top))             # 0xFF / 0x00
+    zero = alu.flag_or(A.z, B.z)
+    spec = alu.flag_or(A.sp, B.sp)
+    acc = _mac_rows(A.sig, B.sig, K)
+    f = _cmp(acc[-1], K(0x80 >> _spare(fmt)), zero)   # top bit clear (zero lanes: any)
+    nf = alu.flag_not(f)
+    R, _ = alu.shift1_masked_word(f, acc[P - 1:], zero, left=True, bits=1)  # zero lanes: any
+    st = None
+    if P > 1:
+        st = zero
+        for x in acc[:P - 1]:
+            st = _cmp(K(0), x, st)                    # bytes below the guard: sticky
+    directed = mode in ("up", "down", "half_up")
+    sflag = alu.flag_from(sgn) if directed else None
+    rc = _raw_round_carry(R[0], alu.flag_from(R[1]), st, sflag, mode, K)
+    lo, _ = alu.add(A.ef, B.ef, nf)                   # s = efa + efb + nf (eb + 1 bits)
+    E = [K(0)] * j + [lo if r == 0 else alu.funnel(lo, K(0), 8 - r)]
+    out, _ = alu.add_chain([R[i + 1] if i + 1 < len(R) else K(0) for i in range(nb)], E, rc)
+    # v' = out[j] >> r: tiny v' <= 2**(eb-1), overflow v' >= mask + 2**(eb-1)
+    h = 1 << (eb - 1)
+    tiny = _cmp(out[j], K((h + 1) << r), zero)
+    ovf = _cmp(K(((fmt.exp_mask + h) << r) - 1), out[j], spec)
+    zf = alu.flag_or(tiny, zero)
+    raw = 1 << (8 * nb - 2)                         # raw word = encoding + raw
+    ZERO = _key_bytes(raw, nb)
+    INF = _key_bytes(fmt.inf_bits + raw, nb)
+    MAX = _key_bytes(fmt.max_bits + raw, nb)
+    pairs = [(zf, ZERO)]
+    if mode in ("half_even", "half_away", "half_up"):
+        pairs.append((alu.flag_or(ovf, spec), INF))
+    elif mode == "zero":
+        pairs += [(ovf, MAX), (spec, INF)]
+    else:
+        to_inf = alu.flag_not(sflag) if mode == "up" else sflag
+        pairs += [(ovf, MAX), (alu.flag_or(alu.flag_and(ovf, to_inf), spec), INF)]
+    out = _overrides(out, pairs, K)
+    na, nbn = _raw_isnan_r(A, fmt, K), _raw_isnan_r(B, fmt, K)
+    # - raw + sign (the borrow-in is na: those lanes are overwritten below)
+    out[-1], _ = alu.sub(out[-1], alu.funnel(sgn, K(0x80), 1), na)
+    invalid = alu.flag_and(spec, zero)
+    out[-1] = alu.or_masked(invalid, out[-1], K(0x80))
+    out = _mmove(nbn, B.X, out)
+    out = _mmove(na, A.X, out)
+    qb = m - 1
+    q = alu.flag_or(alu.flag_or(na, nbn), invalid)
+    out[qb // 8] = alu.or_masked(q, out[qb // 8], K(1 << (qb % 8)))
+    return _unplanes(out)

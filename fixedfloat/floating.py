@@ -21,7 +21,9 @@ Semantics (IEEE 754-2008, binary formats):
   a NaN operand is ignored if the other is a number; two NaNs give the first,
   quieted; -0 counts as smaller than +0.
 * ``floor``, ``ceil``, ``trunc``, ``rint`` (current mode): exact; the result
-  keeps the operand's sign (``ceil(-0.5) == -0``); NaNs are quieted.
+  keeps the operand's sign (``ceil(-0.5) == -0``); NaNs are quieted.  In formats
+  whose largest finite number is not an integer (float<2,3>: 3.75) an integral
+  value beyond it overflows to +-inf.
 * ``mod(a, b) = a - b*floor(a/b)`` (RenderMan ``mod``), each of the three
   operations rounded in the current mode -- *not* the exact remainder.
 * ``flush_to_zero()``: inside the block, subnormal operands read as signed
@@ -406,8 +408,11 @@ def _rint_int(sign, sig, s, mode, fmt):
            "half_even": above | (tie & ((q & 1) == 1)), "half_away": above | tie,
            "half_up": above | (tie & ~neg)}[mode]
     n = q + inc.astype(np.int64)
+    # n is exact (at most p bits); packing it in ``mode`` matters only where it exceeds the
+    # largest finite number (formats whose exponent range ends below 2**(p-1)): overflow,
+    # which every mode sends to +-inf here (the rounding that got there went away from 0)
     return _fast.round_pack(sign, _fast._asdt(n, sig.dtype if sig.dtype == object else np.int64),
-                            np.zeros(len(sign), np.int64), np.zeros(len(sign), bool), fmt, "zero")
+                            np.zeros(len(sign), np.int64), np.zeros(len(sign), bool), fmt, mode)
 
 
 # -- public functions -----------------------------------------------------------

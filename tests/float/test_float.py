@@ -337,3 +337,32 @@ def test_bitlen_exact_at_float64_rounding_edges():
     x = np.concatenate([rng.integers(0, 2 ** 62, 10000), 1 << k, (1 << k) - 1,
                         (1 << k[1:]) + 1, [0, 2 ** 63 - 1]]).astype(np.int64)
     assert F._bitlen(x).tolist() == [int(v).bit_length() for v in x]
+
+
+@pytest.mark.parametrize("e,m", [(2, 1), (2, 3), (3, 4), (3, 2), (4, 3), (5, 2)])
+@pytest.mark.parametrize("ftz", [False, True], ids=["ieee", "ftz"])
+def test_rint_every_encoding_of_small_formats(e, m, ftz):
+    """rint in every mode, both engines, every encoding, against the Fraction reference:
+    round the exact value to an integer, encode it in the mode (an integer above the largest
+    finite number -- float<2,3>'s is 3.75 -- overflows to inf).  Includes the formats too
+    narrow to hold 2**(p-1), which the microcode rounds in a wider format."""
+    from fixedfloat.floating import flush_to_zero
+    fmt, rf = FloatFormat(e, m), R.Fmt(e, m)
+    bits = np.arange(1 << fmt.width, dtype=U64)
+    for mode in MODES:
+        want = []
+        for b in bits.tolist():
+            v, s = R.value(b, rf)
+            if v == "nan":
+                want.append(b | fmt.quiet_bit)
+            elif isinstance(v, str):
+                want.append(b)
+            else:
+                if ftz and (b >> m) & fmt.exp_mask == 0:
+                    v = 0
+                want.append(R.encode(R.Fraction(R._rnd_int(v, mode)), rf, mode, s))
+        for eng in ("fast", "microcode"):
+            with _engine(eng), rounding(mode), flush_to_zero(ftz):
+                got = rint(Float.from_bits(bits, fmt)).bits.tolist()
+            bad = [(hex(b), hex(g), hex(w)) for b, g, w in zip(bits.tolist(), got, want) if g != w]
+            assert not bad, (eng, mode, bad[:5])
