@@ -43,7 +43,8 @@ def random_bits(rng, fmt, n):
     m, b, top = fmt.man_bits, fmt.bias, fmt.exp_mask
     raw = rng.integers(0, 1 << fmt.width, n, dtype=np.uint64)
     keep = raw & U64(fmt.sign_bit | ((1 << m) - 1))
-    def at(lo, hi):
+    def at(lo, hi):                  # exponent fields in [lo, hi), clipped to the format's
+        lo, hi = max(lo, 0), min(hi, top + 1)
         return keep | (rng.integers(lo, hi, n).astype(U64) << U64(m))
     k = rng.integers(0, 4, n)
     return np.choose(k, [raw, at(b - 12, b + 12), at(0, 24), at(top - 24, top + 1)]).astype(U64)
