@@ -28,8 +28,9 @@ NOTES = [
     "[0, hi] (the negative half evaluates to mirrored bits).",
     "exp uses the exp2 kernel (exp(x) = exp2(x log2 e), product in extra precision); "
     "pow is not a kernel here (needs log2 beyond binary32; mathlib's path).",
-    "Fast variants: value and first derivative matched at both ends of the domain "
-    "(log2/ln: quartic through 0 so the relative error stays finite at u = 1), "
+    "Fast variants: value and first derivative matched at both ends of the range the exact "
+    "fit covers ([0, hi] for symmetric domains, mirrored by the odd/even form; log2/ln: "
+    "quartic through 0 so the relative error stays finite at u = 1), "
     "coefficients rounded to nearest binary32.",
     "ln and log2: mathlib evaluates these kernels in fixed point (mathlib/exponential.py, "
     "_log_fixed) with these coefficients; the errors recorded here are those of the "

@@ -82,17 +82,17 @@ def _log2_1p(v):
 
 
 SPECS = [
-    Spec("sin", np.sin, np.sin, -PI4_UP, PI4_UP, ["odd", "oddc"], "oddc", 2, symmetric=True,
+    Spec("sin", np.sin, np.sin, -PI4_UP, PI4_UP, ["odd", "oddc"], "oddc", 3, symmetric=True,
          n_max=5),
-    Spec("cos", np.cos, np.cos, -PI4_UP, PI4_UP, ["cosw", "even1"], "even", 2, symmetric=True,
+    Spec("cos", np.cos, np.cos, -PI4_UP, PI4_UP, ["cosw", "even1"], "even", 3, symmetric=True,
          n_max=6),
-    Spec("tan", np.tan, np.tan, -PI4_UP, PI4_UP, ["odd"], "oddc", 2, symmetric=True, n_min=5,
+    Spec("tan", np.tan, np.tan, -PI4_UP, PI4_UP, ["odd"], "oddc", 3, symmetric=True, n_min=5,
          n_max=12),
-    Spec("asin", np.arcsin, np.arcsin, -0.5, 0.5, ["odd"], "oddc", 2, symmetric=True, n_min=3,
+    Spec("asin", np.arcsin, np.arcsin, -0.5, 0.5, ["odd"], "oddc", 3, symmetric=True, n_min=3,
          n_max=9),
-    Spec("atan", np.arctan, np.arctan, -1.0, 1.0, ["odd"], "oddc", 2, symmetric=True, n_min=6,
+    Spec("atan", np.arctan, np.arctan, -1.0, 1.0, ["odd"], "oddc", 3, symmetric=True, n_min=6,
          n_max=14),
-    Spec("atan_r", np.arctan, np.arctan, -0.5, 0.5, ["odd"], "oddc", 2,
+    Spec("atan_r", np.arctan, np.arctan, -0.5, 0.5, ["odd"], "oddc", 3,
          symmetric=True, n_min=3, n_max=8),
     Spec("exp2", np.exp2, np.exp2, -0.5, 0.5, ["one", "poly"], "poly", 4, n_min=5, n_max=8),
     Spec("log2", np.log2, _log2_1p, LOG_LO, LOG_HI, ["x15_xp", "x_xp"], "xp", 4, shift=1.0,

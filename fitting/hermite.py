@@ -4,9 +4,14 @@ For a form y = A(x) + B(x) P(T(x)) with n coefficients, the conditions
     y(e) = f(e),  y'(e) = f'(e)   for e in {lo, hi}
 are linear in c.  Derivatives (of the form's pieces and of f) are taken by the complex
 step  d/dx g(x) = Im g(x + i h) / h  (exact to float64 rounding for analytic g).
-On a symmetric domain with an odd/even form the conditions at -e repeat those at e,
-so n = 2 suffices ("oddc" c1 x + c3 x^3, "even" c0 + c2 x^2); otherwise n = 4 (a cubic,
-or for log a quartic through 0, "xp", so that the relative error stays finite at u = 1).
+The endpoints are those of the range the exact fit covers: on a symmetric domain that is
+[0, hi] (the odd/even form mirrors it onto [-hi, 0]), so the fast polynomial matches the
+function's value and slope at 0 as well as at hi.  There an odd form satisfies y(0) = 0 by
+itself and an even one y'(0) = 0, leaving three conditions: n = 3 ("oddc" c1 x + c3 x^3 +
+c5 x^5 with c1 = f'(0), "even" c0 + c2 x^2 + c4 x^4 with c0 = f(0)); matching only at
+-hi and hi (n = 2) would leave the slope at 0 free -- tan_fast(x) ~ 0.91 x, a 9% error
+for small x.  Otherwise n = 4 (a cubic, or for log a quartic through 0, "xp", so that the
+relative error stays finite at u = 1).
 """
 import numpy as np
 

@@ -85,9 +85,7 @@ def search_exact(spec, log=print):
 def build_fast(spec):
     """Hermite entry (coefficients rounded to nearest binary32) for spec."""
     form = FORMS[spec.fast_form]
-    va, vb = spec.fit_interval()
-    if spec.symmetric:
-        va = -vb
+    va, vb = spec.fit_interval()        # symmetric domains: [0, hi], the exact fit's range
     c64 = hermite.hermite(form, spec.fit_f, spec.fast_terms, va, vb)
     entry = make_entry(spec, "fast", spec.fast_form, np.array(c64, dtype=np.float32))
     entry["hermite_f64"] = [float.hex(float(c)) for c in c64]
