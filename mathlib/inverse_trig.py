@@ -23,6 +23,8 @@ g in {+-1, +-2} (formed exactly by a doubling add and a sign flip): the one
 cancellation-prone subtraction happens on the exact head.  fast variants use the fast
 kernels' value y in the same formulas without the lo parts.
 
+The kernels' x*x and Horner multiplies flush to zero (``ftz="horner"``: the same bits by
+``mathlib.polynomial.check_ftz_horner``; cheaper on this machine).
 Every path is computed and selected per lane (cycles independent of the data).
 Special values as C's libm: NaN -> NaN; asin, acos of |x| > 1 (and +-inf) -> the default NaN
 0xffc00000 (invalid); asin(+-0) = +-0, atan(+-0) = +-0, atan(+-inf) = +-pi/2, acos(1) = +0;
@@ -80,12 +82,12 @@ def asin(x, variant: str = "exact") -> ff.Float:
     neg = signbit(x)
     off = where(neg, -_PIO2_HI, _PIO2_HI)
     if variant == "exact":
-        h, c = evaluate_parts("asin", "exact", t)
+        h, c = evaluate_parts("asin", "exact", t, ftz="horner")
         small = h + c                                   # == evaluate("asin", "exact", x)
         r_big = _combine(off, where(neg, -_PIO2_LO, _PIO2_LO), h, c, ff.flag_not(neg),
                          double=True)
     else:
-        y = evaluate("asin", "fast", t)
+        y = evaluate("asin", "fast", t, ftz="horner")
         small = y
         r_big = off - where(neg, -(y + y), y + y)
     r = where(big, r_big, small)
@@ -102,11 +104,11 @@ def acos(x, variant: str = "exact") -> ff.Float:
     off_hi = where(big, where(neg, _PI_HI, _ZERO), _PIO2_HI)
     subtract = ff.flag_or(neg, ff.flag_not(big))      # the result is off - k, else off + k
     if variant == "exact":
-        h, c = evaluate_parts("asin", "exact", t)
+        h, c = evaluate_parts("asin", "exact", t, ftz="horner")
         off_lo = where(big, where(neg, _PI_LO, _ZERO), _PIO2_LO)
         r = _combine(off_hi, off_lo, h, c, subtract, double=big)
     else:
-        y = evaluate("asin", "fast", t)
+        y = evaluate("asin", "fast", t, ftz="horner")
         yy = where(big, y + y, y)
         r = off_hi + where(subtract, -yy, yy)
     return where(a > _ONE, _DEFAULT_NAN, r)
@@ -206,14 +208,14 @@ def atan(x, variant: str = "exact") -> ff.Float:
     neg = signbit(x)
     if variant == "exact":
         pieces, t = _atan_reduce(abs(x))
-        h, c = evaluate_parts("atan_r", "exact", t)
+        h, c = evaluate_parts("atan_r", "exact", t, ftz="horner")
         off_hi, off_lo = _offsets(pieces, _PIECE_ANGLE)
         r = off_hi + (h + (off_lo + c))
         return where(neg, -r, r)
     big = abs(x) > _ONE
     t = where(big, _ONE / x, x)
     off = where(neg, -_PIO2_HI, _PIO2_HI)
-    small = evaluate("atan", "fast", t)
+    small = evaluate("atan", "fast", t, ftz="horner")
     return where(big, off - small, small)
 
 
@@ -232,10 +234,10 @@ def atan2(y, x, variant: str = "exact") -> ff.Float:
     swap = ay > ax
     num, den = where(swap, ax, ay), where(swap, ay, ax)
     xneg = signbit(x)
-    minus = swap ^ xneg
+    minus = ff.flag_xor(swap, xneg)
     if variant == "exact":
         piece_b, t = _atan2_ratio(num, den)
-        h, c = evaluate_parts("atan_r", "exact", t)
+        h, c = evaluate_parts("atan_r", "exact", t, ftz="horner")
         # octant (swap, x < 0) -> (offset, g): (F,F) 0 +, (F,T) pi -, (T,F) pi/2 -, (T,T) pi/2 +
         cases = [_offsets([piece_b], (off, off + g * np.pi / 4))
                  for off, g in ((0.0, 1.0), (np.pi, -1.0), (np.pi / 2, -1.0), (np.pi / 2, 1.0))]
@@ -247,7 +249,7 @@ def atan2(y, x, variant: str = "exact") -> ff.Float:
         # any NaN makes num == den false and the quotient NaN.
         t = where(num == den, where(bits_as_fixed(num) == 0, _ZERO, _ONE), num / den)
         off_hi = where(swap, _PIO2_HI, where(xneg, _PI_HI, _ZERO))
-        k = evaluate("atan", "fast", t)
+        k = evaluate("atan", "fast", t, ftz="horner")
         r = off_hi + where(minus, -k, k)
     return where(signbit(y), -r, r)
 

@@ -269,7 +269,7 @@ def _select_coefficients(pick, first: tuple, second: tuple) -> tuple:
     return tuple(ff.where(pick, a, b) for a, b in zip(first, second))
 
 
-def evaluate_sin_or_cos(variant: str, u, want_sin) -> ff.Float:
+def evaluate_sin_or_cos(variant: str, u, want_sin, ftz=False) -> ff.Float:
     """Per lane, the sin kernel at ``u`` where ``want_sin`` (a bool array) else the cos kernel,
     with ONE Horner pass: the coefficient set is selected per lane first (SIMD: a single
     kernel runs on every lane instead of both).  Bit for bit ``evaluate("sin", variant, u)``
@@ -280,8 +280,15 @@ def evaluate_sin_or_cos(variant: str, u, want_sin) -> ff.Float:
         which x + z absorbs for every x != 0; x = +-0 gives x + 0, the callers fix +-0);
         cos lanes A = w, B = e, C = x2*x2 (w, e of the cosw form, computed on every lane).
     fast (oddc / even):  y = m*p with m = x on sin lanes, 1 on cos lanes (1*p == p, NaN too).
+    ``ftz``: False or "horner" (x*x and the Horner multiplies flush to zero; the same bits by
+    ``check_ftz_horner``, which both kernels must pass; the other products stay IEEE).
     Raises ValueError if the json forms are not these (the merge would not be exact)."""
     check_variant(variant)
+    if ftz not in (False, "horner"):
+        raise ValueError(f"evaluate_sin_or_cos supports ftz False or 'horner', got {ftz!r}")
+    if ftz:
+        check_ftz_horner("sin", variant)
+        check_ftz_horner("cos", variant)
     forms = (kernel("sin", variant)["form"], kernel("cos", variant)["form"])
     want = ("odd", "cosw") if variant == "exact" else ("oddc", "even")
     if forms != want or any(float.fromhex(kernel(n, variant)["shift"]) != 0
@@ -291,8 +298,8 @@ def evaluate_sin_or_cos(variant: str, u, want_sin) -> ff.Float:
     x = as_float32(u)
     coef = _select_coefficients(want_sin, coefficients("sin", variant),
                                 coefficients("cos", variant))
-    x2 = x * x
-    p = horner(coef, x2)
+    x2 = fmul(x, x, bool(ftz))
+    p = horner(coef, x2, bool(ftz))
     if variant == "fast":
         return ff.where(want_sin, x, _ONE) * p
     h = _HALF * x2

@@ -212,13 +212,14 @@ def reduce_pio2(x, tail: bool = False) -> tuple:
 def _sin_or_cos(k, u, variant, cos_shift):
     """sin (``cos_shift`` 0) or cos (1) from the reduction (k, u): +-sin_k(u) or +-cos_k(u) by
     (k + shift) mod 4, one merged kernel pass (``polynomial.evaluate_sin_or_cos``), the kernel
-    picked per lane."""
+    picked per lane; its x*x and Horner multiplies flush to zero (``ftz="horner"``: the same
+    bits by ``polynomial.check_ftz_horner``, and cheaper)."""
     k1, k2 = _bits_of_k(k)
     if cos_shift:               # j = k + 1: even where k is odd; j >= 2 where k is 1 or 2
         want_sin, negate = k1, ff.flag_xor(k1, k2)
     else:
         want_sin, negate = ff.flag_not(k1), k2
-    y = evaluate_sin_or_cos(variant, u, want_sin)
+    y = evaluate_sin_or_cos(variant, u, want_sin, ftz="horner")
     return where(negate, -y, y)
 
 

@@ -129,6 +129,23 @@ def test_ftz_horner_gives_the_same_bits(name, variant, rng, h):
     assert h.same_bits(got, polynomial.evaluate(name, variant, u).to_numpy())
 
 
+@pytest.mark.parametrize("variant", ["exact", "fast"])
+def test_ftz_horner_merged_sin_cos_gives_the_same_bits(variant, rng, h):
+    """The merged sin/cos pass with ftz="horner" (what mathlib.sin/cos run) == the IEEE pass
+    == fitting's reference evaluator, lane by lane, tiny and subnormal arguments included."""
+    lo, hi = polynomial.domain("sin", variant)
+    u = _with_tiny(_sample("sin", variant, rng, 20_000), lo, hi)
+    u = np.concatenate([u, [0.0, -0.0]]).astype(np.float32)
+    want_sin = rng.integers(0, 2, u.size).astype(bool)
+    got = polynomial.evaluate_sin_or_cos(variant, u, want_sin, ftz="horner").to_numpy()
+    assert h.same_bits(got, polynomial.evaluate_sin_or_cos(variant, u, want_sin).to_numpy())
+    ref = np.where(want_sin, reference.evaluate(polynomial.kernel("sin", variant), u),
+                   reference.evaluate(polynomial.kernel("cos", variant), u))
+    assert h.same_bits(got, ref)
+    with pytest.raises(ValueError, match="ftz"):
+        polynomial.evaluate_sin_or_cos(variant, u, want_sin, ftz="all")
+
+
 def test_ftz_all_exp2_kernels_give_the_same_bits(rng, h):
     """1 + u*P(u): the flushed product is absorbed by 1 (subnormal u included)."""
     for variant in ("exact", "fast"):
