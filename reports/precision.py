@@ -247,14 +247,14 @@ def _target(row):
     return TARGET_DOMAIN_POW if row["name"] == "pow" else TARGET_DOMAIN
 
 
-def report(exhaustive: bool = False, names=None, n: int = DENSE) -> dict:
+def report(exhaustive: bool = False, names=None, n: int = DENSE, variants=("exact", "fast")) -> dict:
     import mathlib
     reduced = reduced_domains()
     rows = []
     for name in sorted(names or mathlib.FUNCTIONS):
         if name not in REFERENCES:
             continue
-        for variant in ("exact", "fast"):
+        for variant in variants:
             for sweep in ("reduced", "domain"):
                 if sweep == "reduced" and name not in reduced:
                     continue
@@ -369,10 +369,12 @@ def main(argv=None) -> int:
     p.add_argument("--exhaustive", action="store_true",
                    help="every binary32 of each reduced domain (hours for the 2^31-input ones)")
     p.add_argument("--names", nargs="*", help="only these functions")
+    p.add_argument("--variants", nargs="*", choices=("exact", "fast"), default=("exact", "fast"),
+                   help="only these variants")
     p.add_argument("--json", action="store_true")
     p.add_argument("--out", type=Path, help="write precision.md/.json and the PNGs here")
     args = p.parse_args(argv)
-    data = report(exhaustive=args.exhaustive, names=args.names)
+    data = report(exhaustive=args.exhaustive, names=args.names, variants=args.variants)
     stem = "precision_exhaustive" if args.exhaustive else "precision"
     if args.out:
         args.out.mkdir(parents=True, exist_ok=True)
