@@ -1626,17 +1626,17 @@ def _raw_round_carry(R0, lsb, st, sflag, mode, K):
     return alu.flag_and(nz, sflag if mode == "down" else alu.flag_not(sflag))
 
 
-def _mul_b32_ftz(a_bits, b_bits, fmt, mode, K):
-    nb, m = fmt.nbytes, fmt.man_bits
-    j = m // 8
-    P = j + 1
-    A = _raw_unpack(a_bits, fmt, K)
-    B = _raw_unpack(b_bits, fmt, K, A.sp)
+def _raw_product(A, B, fmt, mode, K):
+    """The shared front of the raw-exponent flush-to-zero multiplies: the sign byte
+    (0xFF / 0x00), the zero and special flags, the P x P byte product normalised by one bit
+    (R = its top W bytes, nf = 1 where it was already normalised) and the round carry (sticky
+    from the bytes below the guard byte).  Returns (sgn, zero, spec, R, nf, sflag, rc)."""
+    P = len(A.sig)
     sgn = alu.sign(alu.xor(A.top, B.top))             # 0xFF / 0x00
     zero = alu.flag_or(A.z, B.z)
     spec = alu.flag_or(A.sp, B.sp)
     acc = _mac_rows(A.sig, B.sig, K)
-    f = _cmp(acc[-1], K(0x80), zero)                  # top bit clear (zero lanes: any)
+    f = _cmp(acc[-1], K(0x80 >> _spare(fmt)), zero)   # top bit clear (zero lanes: any)
     nf = alu.flag_not(f)
     R, _ = alu.shift1_masked_word(f, acc[P - 1:], zero, left=True, bits=1)  # zero lanes: any
     st = None
@@ -1647,12 +1647,14 @@ def _mul_b32_ftz(a_bits, b_bits, fmt, mode, K):
     directed = mode in ("up", "down", "half_up")
     sflag = alu.flag_from(sgn) if directed else None
     rc = _raw_round_carry(R[0], alu.flag_from(R[1]), st, sflag, mode, K)
-    lo, c1 = alu.add(A.ef, B.ef, nf)                  # s = efa + efb + nf (9 bits)
-    E = [K(0)] * j + [alu.funnel(lo, K(0), 1), alu.funnel(c1, lo, 1)]
-    out, _ = alu.add_chain(R[1:] + [K(0)], E, rc)
-    # raw v' = (out[j+1] : bit 7 of out[j]); tiny: v' <= 128; overflow: v' >= 383
-    tiny = _cmp(out[j + 1], K(0x40), _cmp(out[j], K(0x80), zero))
-    ovf = _cmp(K(0xBF), out[j + 1], _cmp(K(0x7F), out[j], spec))
+    return sgn, zero, spec, R, nf, sflag, rc
+
+
+def _raw_finish(out, tiny, ovf, zero, spec, sgn, sflag, A, B, isnan, fmt, mode, K):
+    """The shared back of the raw-exponent flush-to-zero multiplies: zero / overflow /
+    special overrides on the raw word, the bias and sign taken off in one ``sub``, invalid
+    (0 * inf) and NaN operands (``isnan(u)``: the flag of an unpacked operand)."""
+    nb, m = fmt.nbytes, fmt.man_bits
     zf = alu.flag_or(tiny, zero)
     raw = 1 << (8 * nb - 2)                         # raw word = encoding + raw
     ZERO = _key_bytes(raw, nb)
@@ -1667,7 +1669,7 @@ def _mul_b32_ftz(a_bits, b_bits, fmt, mode, K):
         to_inf = alu.flag_not(sflag) if mode == "up" else sflag
         pairs += [(ovf, MAX), (alu.flag_or(alu.flag_and(ovf, to_inf), spec), INF)]
     out = _overrides(out, pairs, K)
-    na, nbn = _raw_isnan(A, K), _raw_isnan(B, K)
+    na, nbn = isnan(A), isnan(B)
     # - raw + sign (the borrow-in is na: those lanes are overwritten below)
     out[-1], _ = alu.sub(out[-1], alu.funnel(sgn, K(0x80), 1), na)
     invalid = alu.flag_and(spec, zero)
@@ -1678,6 +1680,21 @@ def _mul_b32_ftz(a_bits, b_bits, fmt, mode, K):
     q = alu.flag_or(alu.flag_or(na, nbn), invalid)
     out[qb // 8] = alu.or_masked(q, out[qb // 8], K(1 << (qb % 8)))
     return _unplanes(out)
+
+
+def _mul_b32_ftz(a_bits, b_bits, fmt, mode, K):
+    j = fmt.man_bits // 8
+    A = _raw_unpack(a_bits, fmt, K)
+    B = _raw_unpack(b_bits, fmt, K, A.sp)
+    sgn, zero, spec, R, nf, sflag, rc = _raw_product(A, B, fmt, mode, K)
+    lo, c1 = alu.add(A.ef, B.ef, nf)                  # s = efa + efb + nf (9 bits)
+    E = [K(0)] * j + [alu.funnel(lo, K(0), 1), alu.funnel(c1, lo, 1)]
+    out, _ = alu.add_chain(R[1:] + [K(0)], E, rc)
+    # raw v' = (out[j+1] : bit 7 of out[j]); tiny: v' <= 128; overflow: v' >= 383
+    tiny = _cmp(out[j + 1], K(0x40), _cmp(out[j], K(0x80), zero))
+    ovf = _cmp(K(0xBF), out[j + 1], _cmp(K(0x7F), out[j], spec))
+    return _raw_finish(out, tiny, ovf, zero, spec, sgn, sflag, A, B,
+                       lambda u: _raw_isnan(u, K), fmt, mode, K)
 
 
 def _key_bytes(v, nb):
@@ -1797,24 +1814,9 @@ def _raw_isnan_r(u, fmt, K):
 def _mul_raw_ftz(a_bits, b_bits, fmt, mode, K):
     nb, m, eb = fmt.nbytes, fmt.man_bits, fmt.exp_bits
     j, r = divmod(m, 8)
-    P = j + 1
     A = _raw_unpack_r(a_bits, fmt, K, True)
     B = _raw_unpack_r(b_bits, fmt, K, False, A.sp)
-    sgn = alu.sign(alu.xor(A.top, B.top))             # 0xFF / 0x00
-    zero = alu.flag_or(A.z, B.z)
-    spec = alu.flag_or(A.sp, B.sp)
-    acc = _mac_rows(A.sig, B.sig, K)
-    f = _cmp(acc[-1], K(0x80 >> _spare(fmt)), zero)   # top bit clear (zero lanes: any)
-    nf = alu.flag_not(f)
-    R, _ = alu.shift1_masked_word(f, acc[P - 1:], zero, left=True, bits=1)  # zero lanes: any
-    st = None
-    if P > 1:
-        st = zero
-        for x in acc[:P - 1]:
-            st = _cmp(K(0), x, st)                    # bytes below the guard: sticky
-    directed = mode in ("up", "down", "half_up")
-    sflag = alu.flag_from(sgn) if directed else None
-    rc = _raw_round_carry(R[0], alu.flag_from(R[1]), st, sflag, mode, K)
+    sgn, zero, spec, R, nf, sflag, rc = _raw_product(A, B, fmt, mode, K)
     lo, _ = alu.add(A.ef, B.ef, nf)                   # s = efa + efb + nf (eb + 1 bits)
     E = [K(0)] * j + [lo if r == 0 else alu.funnel(lo, K(0), 8 - r)]
     out, _ = alu.add_chain([R[i + 1] if i + 1 < len(R) else K(0) for i in range(nb)], E, rc)
@@ -1822,28 +1824,5 @@ def _mul_raw_ftz(a_bits, b_bits, fmt, mode, K):
     h = 1 << (eb - 1)
     tiny = _cmp(out[j], K((h + 1) << r), zero)
     ovf = _cmp(K(((fmt.exp_mask + h) << r) - 1), out[j], spec)
-    zf = alu.flag_or(tiny, zero)
-    raw = 1 << (8 * nb - 2)                         # raw word = encoding + raw
-    ZERO = _key_bytes(raw, nb)
-    INF = _key_bytes(fmt.inf_bits + raw, nb)
-    MAX = _key_bytes(fmt.max_bits + raw, nb)
-    pairs = [(zf, ZERO)]
-    if mode in ("half_even", "half_away", "half_up"):
-        pairs.append((alu.flag_or(ovf, spec), INF))
-    elif mode == "zero":
-        pairs += [(ovf, MAX), (spec, INF)]
-    else:
-        to_inf = alu.flag_not(sflag) if mode == "up" else sflag
-        pairs += [(ovf, MAX), (alu.flag_or(alu.flag_and(ovf, to_inf), spec), INF)]
-    out = _overrides(out, pairs, K)
-    na, nbn = _raw_isnan_r(A, fmt, K), _raw_isnan_r(B, fmt, K)
-    # - raw + sign (the borrow-in is na: those lanes are overwritten below)
-    out[-1], _ = alu.sub(out[-1], alu.funnel(sgn, K(0x80), 1), na)
-    invalid = alu.flag_and(spec, zero)
-    out[-1] = alu.or_masked(invalid, out[-1], K(0x80))
-    out = _mmove(nbn, B.X, out)
-    out = _mmove(na, A.X, out)
-    qb = m - 1
-    q = alu.flag_or(alu.flag_or(na, nbn), invalid)
-    out[qb // 8] = alu.or_masked(q, out[qb // 8], K(1 << (qb % 8)))
-    return _unplanes(out)
+    return _raw_finish(out, tiny, ovf, zero, spec, sgn, sflag, A, B,
+                       lambda u: _raw_isnan_r(u, fmt, K), fmt, mode, K)
