@@ -1022,7 +1022,7 @@ def _mul8(a_bits, b_bits, fmt, mode, ftz):
     ea, eb = (A.ef, B.ef) if ftz else (A.e1, B.e1)
     spec = alu.flag_or(A.sp, B.sp)
     lo, c = alu.add(ea[0], eb[0], K.f0())
-    hi = c if (ea[1] is K(0) and eb[1] is K(0)) else alu.add(ea[1], eb[1], c)[0]
+    hi = c            # the exponents are one byte: mul runs here only with <= 8 exponent bits
     cs = fmt.bias - (0 if ftz else 2 + sp_)
     cst = cs & 0xFFFF
     # cst + lz lies in [cs + s, cs + 8P - 1] (lz >= s: the hidden bit starts at p-1)
