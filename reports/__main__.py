@@ -3,6 +3,11 @@
 Names: ``table2`` (operation times), ``all`` (every report, written under
 ``--out``, default ``reports/out``).  Without ``--out`` a single report
 prints Markdown (or JSON with ``--json``) to standard output.
+
+Wall-clock figures: a report returns them under the top-level key ``"timings"``
+and nowhere else.  With ``--out`` they go to ``NAME.timings.json``, so that
+``NAME.json`` and ``NAME.md`` are golden data: byte-identical on every run, CPU,
+BLAS kernel and thread count.  ``--json`` on standard output keeps them.
 """
 
 from __future__ import annotations
@@ -51,15 +56,19 @@ def main(argv: list[str] | None = None) -> int:
         data = mod.report()
         if args.out is not None:
             args.out.mkdir(parents=True, exist_ok=True)
-            (args.out / f"{name}.json").write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")
-            (args.out / f"{name}.md").write_text(mod.markdown(data))
+            golden = {k: v for k, v in data.items() if k != "timings"}
+            (args.out / f"{name}.json").write_text(json.dumps(golden, indent=2, sort_keys=True) + "\n")
+            if "timings" in data:
+                (args.out / f"{name}.timings.json").write_text(
+                    json.dumps(data["timings"], indent=2, sort_keys=True) + "\n")
+            (args.out / f"{name}.md").write_text(mod.markdown(golden))
             if hasattr(mod, "write"):
                 mod.write(args.out, data)
             print(f"wrote {args.out / name}.md and .json")
         elif args.json:
             print(json.dumps(data, indent=2, sort_keys=True))
         else:
-            print(mod.markdown(data), end="")
+            print(mod.markdown({k: v for k, v in data.items() if k != "timings"}), end="")
     return 0
 
 

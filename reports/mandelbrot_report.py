@@ -145,13 +145,13 @@ def report() -> dict:
         "binary32_ulp_at_center_re": ulp32,
         "mismatch": r["mismatch"], "mismatch_5pct": r["mismatch_5pct"],
         "inside_share": {k: float(np.mean(r["counts"][k] >= r["iterations"])) for k in KINDS},
-        "seconds": r["seconds"],
+        "timings": {"seconds": r["seconds"]},
         "counts": {k: r["counts"][k].tolist() for k in KINDS},
     }
 
 
 def markdown(data: dict) -> str:
-    m, s = data["mismatch"], data["seconds"]
+    m = data["mismatch"]
     c = data["center"]
     lines = [
         "# Figure 4: Mandelbrot in fixed<32,29> versus binary32",
@@ -162,14 +162,13 @@ def markdown(data: dict) -> str:
         f"of z <- z^2 + c. fixed<32,29> resolution {data['fixed_resolution']:.3g}; binary32 ulp "
         f"at |Re c| {data['binary32_ulp_at_center_re']:.3g}.",
         "",
-        "| number type | escape count differs from float64 | differs by > 5% | never escaping | seconds |",
-        "|---|---:|---:|---:|---:|",
+        "| number type | escape count differs from float64 | differs by > 5% | never escaping |",
+        "|---|---:|---:|---:|",
     ]
     for k, label in (("float64", "float64 (reference)"), ("binary32", "binary32 (library Float)"),
                      ("fixed", f"{data['fixed_format']} (library Fixed)")):
         lines.append(f"| {label} | {100 * m[k]:.1f}% | "
-                     f"{100 * data['mismatch_5pct'][k]:.1f}% | {100 * data['inside_share'][k]:.1f}% | "
-                     f"{s[k]:.2f} |")
+                     f"{100 * data['mismatch_5pct'][k]:.1f}% | {100 * data['inside_share'][k]:.1f}% |")
     lines += [
         "",
         f"At this zoom binary32 gets {100 * m['binary32']:.1f}% of the escape counts wrong and "

@@ -40,7 +40,8 @@ Columns (bytes of one PE's pixel memory):
 * ``cycles``/``us`` one 128x64 region from ``pfman.runtime.region_cost``:
                 a surface with ``STANDARD_LIGHTS`` (the light set of Table 1),
                 a light alone; null if the runtime cannot run the shader;
-* ``compile_ms`` wall-clock compile time of the whole back end (not asserted).
+Wall clock: ``timings.compile_ms`` (shader -> ms), the compile time of the whole back end;
+kept apart from the rows so they stay golden data.
 
 The paper's rows come from reports.paper.TABLE4 for the four shaders it
 names; the mapping to corpus files is PAPER_NAMES.  Our corpus shaders are
@@ -138,7 +139,8 @@ def _region_cost(compiled):
     return cycles, us
 
 
-def row(path: Path) -> dict:
+def row(path: Path) -> tuple[dict, float]:
+    """The shader's row and its compile time in ms (wall clock, for ``timings``)."""
     from pfman import compile_file
     began = time.perf_counter()
     compiled = compile_file(str(path))
@@ -150,15 +152,19 @@ def row(path: Path) -> dict:
     return {"shader": path.stem, "total": total, "varying": varying, "allocated": a.peak,
             "max_live": a.max_live, "bytes_free": a.bytes_free, "fixed": a.fixed_bytes,
             "variables": parts["variables"], "temporaries": parts["temporaries"],
-            "cycles": cycles, "us": us, "compile_ms": round(ms, 2)}
+            "cycles": cycles, "us": us}, round(ms, 2)
 
 
 def report() -> dict:
-    rows = [row(p) for p in sorted(CORPUS.glob("*.pf"))]
+    rows, compile_ms = [], {}
+    for p in sorted(CORPUS.glob("*.pf")):
+        r, compile_ms[p.stem] = row(p)
+        rows.append(r)
     paper = [{"shader": name, "corpus": PAPER_NAMES[name], "total": v[0], "varying": v[1],
               "allocated": v[2]} for name, v in TABLE4.items()]
     return {"rows": rows, "paper": paper, "definitions": list(DEFINITIONS),
-            "note": "total/varying/allocated leave out the fixed area (varying parameters and globals)"}
+            "note": "total/varying/allocated leave out the fixed area (varying parameters and globals)",
+            "timings": {"compile_ms": compile_ms}}
 
 
 def markdown(data: dict) -> str:
@@ -179,12 +185,11 @@ def markdown(data: dict) -> str:
                    f"{r.get('fixed')} | {r.get('bytes_free')} |")
     out += ["", "## Every corpus shader", "",
             "| shader | total | varying | (variables | temporaries) | allocated | max_live | alloc/max_live | "
-            "fixed | bytes free | cycles | us | compile ms |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            "fixed | bytes free | cycles | us |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in data["rows"]:
         ratio = r["allocated"] / r["max_live"] if r["max_live"] else 1.0
         out.append(f"| {r['shader']} | {r['total']} | {r['varying']} | {r['variables']} | {r['temporaries']} | "
                    f"{r['allocated']} | {r['max_live']} | "
-                   f"{ratio:.3f} | {r['fixed']} | {r['bytes_free']} | {r['cycles']} | {r['us']} | "
-                   f"{r['compile_ms']} |")
+                   f"{ratio:.3f} | {r['fixed']} | {r['bytes_free']} | {r['cycles']} | {r['us']} |")
     return "\n".join(out) + "\n"

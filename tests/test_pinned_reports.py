@@ -16,5 +16,6 @@ GOLDEN = Path(__file__).parent / "golden"
 def test_report_matches_golden(name, capsys):
     reports_main([name, "--json"])
     got = json.loads(capsys.readouterr().out)
+    got.pop("timings", None)          # wall clock: not golden data (reports/__main__.py)
     want = json.loads((GOLDEN / f"{name}.json").read_text())
     assert got == want
