@@ -18,6 +18,11 @@ it; a Python ``float`` becomes its own exact binary value (the smallest
 fixed format holding it); a numpy integer array becomes ``fixed<bits,0>`` of
 its dtype.  numpy float arrays and ``Float`` values raise ``TypeError``:
 convert them explicitly with ``Fixed.from_float(x, fmt)``.
+
+``floor``, ``ceil``, ``trunc``, ``rint``: exact, into an integer format (one
+``cast``; see their docstrings).  Array behaviour (shape, indexing, item
+assignment, ``np.asarray``; host-side, no cycles): ``fixedfloat.hostarray``;
+numpy ufuncs: ``fixedfloat.array_protocol``.
 """
 
 from __future__ import annotations
@@ -32,15 +37,17 @@ from .engine import dispatch
 from .fixed_format import (FixedFormat, abs_format, add_format, bits_for, div_format,
                            minmax_format, mod_format, mul_format, neg_format, sqrt_format,
                            sub_format)
-from .rounding import FIXED_DEFAULT_ROUNDING, check_overflow, check_rounding
+from .hostarray import HostArray
+from .rounding import FIXED_DEFAULT_ROUNDING, check_overflow, check_rounding, current_rounding
 
 
 def _raw_dtype(fmt: FixedFormat):
     return np.uint64 if (fmt.size == 64 and not fmt.signed) else np.int64
 
 
-class Fixed:
-    """An array of ``fixed<size,exp>`` values (any shape)."""
+class Fixed(HostArray):
+    """An array of ``fixed<size,exp>`` values (any shape; numpy-like shape, indexing and
+    conversion from ``HostArray``, host-side and free of cycles)."""
 
     __slots__ = ("_raw", "_fmt")
     __array_priority__ = 1000     # numpy defers mixed operators to us
@@ -90,6 +97,10 @@ class Fixed:
         ValueError; +-inf saturates (and raises ValueError with "wrap")."""
         check_rounding(rounding)
         check_overflow(overflow)
+        if isinstance(x, HostArray):
+            hint = ".cast(fmt)" if isinstance(x, Fixed) else ".to_fixed(fmt)"
+            raise TypeError(f"Fixed.from_float takes numbers, got a {type(x).__name__}; "
+                            f"convert it with {hint} (an emulated, charged operation)")
         v = np.asarray(x, dtype=np.float64)
         if np.isnan(v).any():
             raise ValueError(f"cannot convert NaN to {fmt}")
@@ -118,15 +129,26 @@ class Fixed:
     def fmt(self) -> FixedFormat:
         return self._fmt
 
+    # HostArray hooks (shape, indexing, numpy conversion)
     @property
-    def shape(self) -> tuple:
-        return self._raw.shape
+    def _store(self) -> np.ndarray:
+        return self._raw
 
-    def __len__(self) -> int:
-        return len(self._raw)
+    def _like(self, raw: np.ndarray) -> "Fixed":
+        return Fixed(raw, self._fmt, _trusted=True)
 
-    def __getitem__(self, idx) -> "Fixed":
-        return Fixed(np.asarray(self._raw[idx]), self._fmt, _trusted=True)
+    def _decoded(self) -> np.ndarray:
+        return self.to_float()
+
+    def _native_view(self):
+        return None
+
+    def _encode(self, values) -> np.ndarray:
+        return Fixed.from_float(values, self._fmt).raw
+
+    @staticmethod
+    def _convert_hint(fmt) -> str:
+        return f".cast({fmt!r})"
 
     def to_float(self) -> np.ndarray:
         """float64 values (exact when ``|raw| < 2**53``, else rounded to nearest)."""
@@ -178,7 +200,7 @@ class Fixed:
         return neg(self)
 
     def __pos__(self):
-        return self
+        return self.copy()       # host-side copy, no cycles (numpy's +x is a new array)
 
     def __abs__(self):
         return absolute(self)
@@ -438,3 +460,41 @@ def cast(a, fmt: FixedFormat, rounding: str = FIXED_DEFAULT_ROUNDING,
                 lambda x: micro.cast(x, fa, fmt, rounding, overflow),
                 lambda x: fast.cast(x, fa, fmt, rounding, overflow),
                 (a.raw,), (fa,), fmt, a.shape)
+
+
+# ------------------------------------------------------- rounding to an integer
+
+def _integer_format(fmt: FixedFormat, carry: bool) -> FixedFormat:
+    """The integer format ``fixed<size - exp (+1 with carry), 0>`` (at least one bit) that
+    holds floor / trunc (``carry=False``) or ceil / rint (``carry=True``: rounding up may
+    carry into one more bit) of every ``fmt`` value."""
+    return FixedFormat(max(fmt.size - max(fmt.exp, 0), 1) + int(carry), 0, fmt.signed)
+
+
+def _to_integer(a, carry: bool, rounding: str) -> Fixed:
+    a = as_fixed(a)
+    if a.fmt.exp <= 0:
+        return a.copy()          # already an integer: a host-side copy, no cycles
+    return cast(a, _integer_format(a.fmt, carry), rounding=rounding)
+
+
+def floor(a) -> Fixed:
+    """Largest integer <= ``a``, exact, in ``fixed<size - exp, 0>`` (one ``cast``; an
+    integer format is returned unchanged, as a copy)."""
+    return _to_integer(a, False, "down")
+
+
+def ceil(a) -> Fixed:
+    """Smallest integer >= ``a``, exact, in ``fixed<size - exp + 1, 0>`` (the carry)."""
+    return _to_integer(a, True, "up")
+
+
+def trunc(a) -> Fixed:
+    """``a`` rounded toward zero, exact, in floor's format (``|trunc(a)| <= |a|``)."""
+    return _to_integer(a, False, "zero")
+
+
+def rint(a) -> Fixed:
+    """``a`` rounded to an integer in the current rounding mode (``fixedfloat.rounding``,
+    as for Float), in ceil's format."""
+    return _to_integer(a, True, current_rounding())

@@ -29,6 +29,9 @@ Semantics (IEEE 754-2008, binary formats):
 * ``flush_to_zero()``: inside the block, subnormal operands read as signed
   zeros and subnormal results (after rounding) become signed zeros.
 
+Array behaviour (shape, indexing, item assignment, ``np.asarray``; host-side,
+no cycles): ``fixedfloat.hostarray``; numpy ufuncs: ``fixedfloat.array_protocol``.
+
 Conversions: ``Float.from_float`` / ``.to_numpy`` (numbers), ``.to_format``
 (other float formats), ``Float.from_fixed`` / ``.to_fixed`` (fixed point,
 ``fixedfloat.float_convert``, which also has ``ldexp`` and ``frexp``);
@@ -50,10 +53,11 @@ from . import float_fast as _fast
 from . import float_microcode as _mc
 from .engine import dispatch
 from .float_format import BFLOAT16, FLOAT16, FLOAT32, FLOAT64, FloatFormat
+from .hostarray import HostArray
 from .rounding import check_rounding, current_rounding
 
 __all__ = ["Float", "FloatFormat", "FLOAT16", "BFLOAT16", "FLOAT32", "FLOAT64",
-           "flush_to_zero", "ftz_enabled", "fsqrt", "minimum", "maximum", "floor", "ceil",
+           "flush_to_zero", "ftz_enabled", "sqrt", "minimum", "maximum", "floor", "ceil",
            "trunc", "rint", "mod", "table2_float_rows"]
 
 U64 = np.uint64
@@ -74,8 +78,9 @@ def ftz_enabled() -> bool:
     return _ftz[-1]
 
 
-class Float:
-    """An array of floating-point numbers of format ``fmt`` (see module doc)."""
+class Float(HostArray):
+    """An array of floating-point numbers of format ``fmt`` (see module doc; numpy-like
+    shape, indexing and conversion from ``HostArray``, host-side and free of cycles)."""
 
     __array_priority__ = 1000
 
@@ -103,6 +108,10 @@ class Float:
         """Round numbers (Python, numpy; via float64, exactly for float32/64
         inputs) to ``fmt`` with ``rounding`` (default: the current mode)."""
         mode = check_rounding(rounding or current_rounding())
+        if isinstance(x, HostArray):
+            hint = ".to_format(fmt)" if isinstance(x, Float) else "Float.from_fixed(x, fmt)"
+            raise TypeError(f"Float.from_float takes numbers, got a {type(x).__name__}; "
+                            f"convert it with {hint} (an emulated, charged operation)")
         x = np.asarray(x, dtype=np.float64)
         if fmt == FLOAT32 and mode == "half_even":     # the CPU's conversion (cvtsd2ss)
             with np.errstate(all="ignore"):
@@ -114,15 +123,27 @@ class Float:
     def bits(self) -> np.ndarray:
         return self._bits
 
+    # HostArray hooks (shape, indexing, numpy conversion)
     @property
-    def shape(self):
-        return self._bits.shape
+    def _store(self) -> np.ndarray:
+        return self._bits
 
-    def __len__(self):
-        return len(self._bits)
+    def _like(self, bits: np.ndarray) -> "Float":
+        return _wrap(bits, bits.shape, self.fmt, bits.dtype)
 
-    def __getitem__(self, idx):
-        return Float(self._bits[idx], self.fmt)
+    def _decoded(self) -> np.ndarray:
+        return self.to_numpy()
+
+    def _native_view(self):
+        ft = _NATIVE.get(self.fmt)
+        return None if ft is None else self._bits.view(ft)
+
+    def _encode(self, values) -> np.ndarray:
+        return Float.from_float(values, self.fmt).bits
+
+    @staticmethod
+    def _convert_hint(fmt) -> str:
+        return f".to_format({fmt!r})"
 
     def to_numpy(self) -> np.ndarray:
         """float32 values for binary32, float64 (exact) otherwise."""
@@ -187,6 +208,7 @@ class Float:
         a, b = _coerce(self, o)
         return mod(b, a)
 
+    def __pos__(self): return self.copy()    # host-side copy, no cycles (numpy's +x)
     def __neg__(self): return _unary("neg", self)
     def __abs__(self): return _unary("abs", self)
 
@@ -416,7 +438,7 @@ def _rint_int(sign, sig, s, mode, fmt):
 
 
 # -- public functions -----------------------------------------------------------
-def fsqrt(x: Float) -> Float:
+def sqrt(x: Float) -> Float:
     """Correctly rounded square root in the current mode."""
     return _unary("sqrt", x)
 
@@ -507,7 +529,7 @@ def table2_float_rows(fmt: FloatFormat = FLOAT32) -> dict:
     rows = {}
     for ftz in (False, True):
         for name, fn in (("+", lambda x: x + x), ("-", lambda x: x - x), ("*", lambda x: x * x),
-                         ("/", lambda x: x / x), ("sqrt", fsqrt)):
+                         ("/", lambda x: x / x), ("sqrt", sqrt)):
             from .rounding import rounding
             with rounding("half_even"), flush_to_zero(ftz), count_cycles() as c:
                 fn(one)
