@@ -20,7 +20,7 @@ from fixedfloat import FLOAT32, Float
 from .timing import best_us
 
 OPS = {"add": lambda x, y: x + y, "mul": lambda x, y: x * y,
-       "div": lambda x, y: x / y, "sqrt": lambda x, y: ff.fsqrt(x)}
+       "div": lambda x, y: x / y, "sqrt": lambda x, y: ff.sqrt(x)}
 NP = {"add": np.add, "mul": np.multiply, "div": np.divide, "sqrt": lambda x, y: np.sqrt(x)}
 APY = {"add": lambda x, y: x + y, "mul": lambda x, y: x * y, "div": lambda x, y: x / y}
 

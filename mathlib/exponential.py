@@ -46,7 +46,7 @@ pow    exact: log2|x| to about 2^-32 relative as a hi + lo pair of binary32 (the
        error of u.  (|y| is clamped to 2^33: beyond it the result over/underflows unless
        |x| = 1, and stays an even integer.)  fast: exp2_fast(y log2_fast|x|)
        in plain binary32.  Special values follow C99 Annex F (F.9.4.4).
-sqrt   the correctly rounded binary32 ``fixedfloat.fsqrt``; the "fast" variant is the same
+sqrt   the correctly rounded binary32 ``fixedfloat.sqrt``; the "fast" variant is the same
        op (a reduction plus a polynomial or a Newton step would cost more than the one
        digit-by-digit square root on this machine, so there is nothing faster to offer).
 
@@ -477,9 +477,9 @@ def _broadcast(x: ff.Float, y: ff.Float):
 # -- sqrt --------------------------------------------------------------------------------------
 @_nearest
 def sqrt(x, variant: str = "exact") -> ff.Float:
-    """Correctly rounded sqrt (``fixedfloat.fsqrt``); "fast" is the same op (module doc)."""
+    """Correctly rounded sqrt (``fixedfloat.sqrt``); "fast" is the same op (module doc)."""
     check_variant(variant)
-    return ff.fsqrt(as_float32(x))
+    return ff.sqrt(as_float32(x))
 
 
 FUNCTIONS = {"exp": exp, "exp2": exp2, "log": log, "log2": log2, "pow": pow, "sqrt": sqrt}

@@ -70,7 +70,7 @@ def _asin_arg(x):
     """(|x|, big = |x| > 1/2, t): t = x on |x| <= 1/2, sqrt((1 - |x|)/2) beyond."""
     a = abs(x)
     big = a > _HALF
-    s = ff.fsqrt(_HALF - _HALF * a)
+    s = ff.sqrt(_HALF - _HALF * a)
     return a, big, where(big, s, x)
 
 

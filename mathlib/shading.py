@@ -23,7 +23,6 @@ import builtins
 import numpy as np
 
 import fixedfloat as ff
-from fixedfloat import floating as _fl
 from fixedfloat.where import where as _ff_where
 
 from .polynomial import as_float32
@@ -52,44 +51,33 @@ def _where(cond, a, b):
     return _ff_where(cond, a, b)
 
 
-def _int_format(fmt: ff.FixedFormat, extra: int) -> ff.FixedFormat:
-    """Integer format for floor (extra=0) / ceil (extra=1) of ``fmt`` values."""
-    size = builtins.max(fmt.size - builtins.max(fmt.exp, 0), 1) + extra
-    return ff.FixedFormat(builtins.min(size, 64), 0, fmt.signed)
-
-
 # -- rounding ----------------------------------------------------------------------
 def floor(x):
     """Largest integer <= x.  Float: exact, keeps the sign (floor(-0) = -0), NaN quieted.
-    Fixed: exact, an integer format ``fixed<size - exp, 0>`` (at least 1 bit)."""
-    if _is_fixed(x):
-        if x.fmt.exp <= 0:
-            return x
-        return ff.cast(x, _int_format(x.fmt, 0), rounding="down")
-    return ff.floor(_float(x))
+    Fixed: exact, an integer format ``fixed<size - exp, 0>`` (at least 1 bit;
+    ``fixedfloat.floor``)."""
+    return ff.floor(x if _is_fixed(x) else _float(x))
 
 
 def ceil(x):
     """Smallest integer >= x.  Float: exact (ceil(-0.5) = -0).  Fixed: exact, one more
-    integer bit than floor's format (ceil of the largest value may carry)."""
-    if _is_fixed(x):
-        if x.fmt.exp <= 0:
-            return x
-        return ff.cast(x, _int_format(x.fmt, 1), rounding="up")
-    return ff.ceil(_float(x))
+    integer bit than floor's format (ceil of the largest value may carry; ``fixedfloat.ceil``)."""
+    return ff.ceil(x if _is_fixed(x) else _float(x))
 
 
 def mod(a, b):
     """RenderMan ``mod(a, b) = a - b*floor(a/b)``.  Float: the three ops ``q = a/b``,
     ``f = floor(q)``, ``a - (b*f)``, each rounded (not the exact remainder; ``mod(a, 0)``
     is NaN).  Fixed: exact, the sign of ``b`` (``fixedfloat.mod``; ``mod(a, 0) = 0``)."""
-    if _is_fixed(a, b):
-        return ff.mod(a, b)
-    a, b = _pair(a, b)
-    return _fl.mod(a, b)
+    return ff.mod(*_operands(a, b))
 
 
 # -- selection ----------------------------------------------------------------------
+def _operands(a, b):
+    """Fixed operands as they are; otherwise both as binary32 (numbers converted)."""
+    return (a, b) if _is_fixed(a, b) else _pair(a, b)
+
+
 def _pair(a, b):
     if isinstance(a, ff.Float):
         a = as_float32(a)
@@ -103,16 +91,12 @@ def _pair(a, b):
 def min(a, b):
     """Smaller of a and b.  Float: IEEE minNum (numpy.fmin: a NaN loses to a number;
     -0 < +0).  Fixed: exact (``fixedfloat.minimum``)."""
-    if _is_fixed(a, b):
-        return ff.minimum(a, b)
-    return _fl.minimum(*_pair(a, b))
+    return ff.minimum(*_operands(a, b))
 
 
 def max(a, b):
     """Larger of a and b.  Float: IEEE maxNum (numpy.fmax).  Fixed: exact."""
-    if _is_fixed(a, b):
-        return ff.maximum(a, b)
-    return _fl.maximum(*_pair(a, b))
+    return ff.maximum(*_operands(a, b))
 
 
 def clamp(x, lo, hi):
@@ -124,9 +108,7 @@ def clamp(x, lo, hi):
 def abs(x):
     """|x|.  Float: clears the sign bit (NaNs keep their payload).  Fixed: exact, an
     unsigned format for a signed operand (``fixedfloat.absolute``)."""
-    if _is_fixed(x):
-        return ff.absolute(x)
-    return builtins.abs(_float(x))
+    return ff.absolute(x if _is_fixed(x) else _float(x))
 
 
 def step(edge, x):
@@ -179,7 +161,7 @@ def smoothstep(e0, e1, x):
     e0, e1, x = _float(e0), _float(e1), _float(x)
     zero, one = _float(0.0), _float(1.0)
     s = (x - e0) / (e1 - e0)
-    s = _fl.minimum(_fl.maximum(s, zero), one)
+    s = ff.minimum(ff.maximum(s, zero), one)
     g = _float(3.0) - _float(2.0) * s
     y = (s * s) * g
     y = _where(x < e0, zero, y)

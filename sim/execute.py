@@ -29,7 +29,6 @@ import numpy as np
 
 import fixedfloat as ff
 from fixedfloat import Fixed, FixedFormat, Float, FloatFormat, alu
-from fixedfloat import floating as _fl
 from fixedfloat.byteplanes import to_planes
 from fixedfloat.costs import CLOCK_HZ, cycles_to_us
 from fixedfloat.cycles import charge_micro, muted
@@ -399,10 +398,10 @@ def _texture(ins: TextureLookup, region: Region) -> None:
 # ------------------------------------------------------------------ floating point
 
 _FLOAT_BINARY = {"add": operator.add, "sub": operator.sub, "mul": operator.mul,
-                 "div": operator.truediv, "min": _fl.minimum, "max": _fl.maximum,
-                 "mod": _fl.mod}
-_FLOAT_UNARY = {"neg": operator.neg, "abs": operator.abs, "sqrt": _fl.fsqrt,
-                "floor": _fl.floor, "ceil": _fl.ceil, "trunc": _fl.trunc}
+                 "div": operator.truediv, "min": ff.minimum, "max": ff.maximum,
+                 "mod": ff.mod}
+_FLOAT_UNARY = {"neg": operator.neg, "abs": operator.abs, "sqrt": ff.sqrt,
+                "floor": ff.floor, "ceil": ff.ceil, "trunc": ff.trunc}
 
 #: Rounding of every Float instruction (IEEE default; the host never changes it).
 FLOAT_ROUNDING = "half_even"

@@ -33,8 +33,8 @@ stream; ``L`` points from the surface to the light, ``Cl`` its colour):
 
 from __future__ import annotations
 
+import fixedfloat as ff
 from fixedfloat import Float
-from fixedfloat import floating as _fl
 from fixedfloat.where import where
 
 VEC = list  # list[Float]
@@ -53,7 +53,7 @@ def cross(a: VEC, b: VEC) -> VEC:
 
 
 def length(a: VEC) -> VEC:
-    return [_fl.fsqrt(dot(a, a)[0])]
+    return [ff.sqrt(dot(a, a)[0])]
 
 
 def distance(a: VEC, b: VEC) -> VEC:
@@ -106,14 +106,14 @@ def light_model(model: str, args: VEC, L: VEC, Cl: VEC, ambient_light: bool,
     d = dot(Ln, N)[0]
     zero = _c(0.0, d)
     if model == "diffuse":
-        k = _fl.maximum(d, zero)
+        k = ff.maximum(d, zero)
     elif model == "specular":
         H = normalize([a + b for a, b in zip(Ln, args[3:6])])
         e = _c(1.0, d) / args[6]
-        k = where(d > zero, _pow(_fl.maximum(dot(N, H)[0], zero), e, variant), zero)
+        k = where(d > zero, _pow(ff.maximum(dot(N, H)[0], zero), e, variant), zero)
     elif model == "phong":
         R = reflect([-x for x in normalize(args[3:6])], N)
-        k = where(d > zero, _pow(_fl.maximum(dot(R, Ln)[0], zero), args[6], variant), zero)
+        k = where(d > zero, _pow(ff.maximum(dot(R, Ln)[0], zero), args[6], variant), zero)
     else:
         raise ValueError(f"unknown light model {model!r}; expected ambient, diffuse, specular "
                          f"or phong")

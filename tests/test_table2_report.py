@@ -31,7 +31,7 @@ def test_float32_columns_are_the_library_cycles_with_and_without_ftz():
     one = ff.Float.from_float(np.ones(1, np.float32))
     f32 = _float32(T.rows())
     for op, fn in (("+", lambda x: x + x), ("*", lambda x: x * x), ("/", lambda x: x / x),
-                   ("sqrt", ff.fsqrt)):
+                   ("sqrt", ff.sqrt)):
         for ftz, key in ((False, "cycles"), (True, "cycles_ftz")):
             with ff.rounding("half_even"), ff.flush_to_zero(ftz), ff.count_cycles() as c:
                 fn(one)

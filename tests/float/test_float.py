@@ -7,7 +7,7 @@ from fixedfloat import cycles
 from fixedfloat.engine import engine as _engine
 from fixedfloat import float_fast as F, float_microcode as M
 from fixedfloat.float_format import FloatFormat, FLOAT16, BFLOAT16, FLOAT32, FLOAT64
-from fixedfloat.floating import Float, fsqrt, minimum, maximum, floor, ceil, trunc, rint
+from fixedfloat.floating import Float, sqrt, minimum, maximum, floor, ceil, trunc, rint
 from fixedfloat.rounding import rounding
 
 from . import int_ref as I
@@ -180,7 +180,7 @@ def test_cycles_identical_engines_and_data():
     a = Float.from_bits(rand32(rng, 512), FLOAT32)
     b = Float.from_bits(rand32(rng, 512), FLOAT32)
     u = Float.from_float(np.ones(512), FLOAT32)
-    for fn in (lambda x, y: x + y, lambda x, y: x * y, lambda x, y: x / y, lambda x, y: fsqrt(x),
+    for fn in (lambda x, y: x + y, lambda x, y: x * y, lambda x, y: x / y, lambda x, y: sqrt(x),
                lambda x, y: x < y, lambda x, y: floor(x), lambda x, y: minimum(x, y)):
         counts = []
         for e in ("fast", "microcode"):
@@ -256,7 +256,7 @@ def test_broadcasting_and_shapes_both_engines(fmt):
     outs = []
     for e in ("fast", "microcode"):
         with _engine(e):
-            outs.append([a + b, b * a, a / s, s - b, fsqrt(abs(a)), -b, a + 2.0])
+            outs.append([a + b, b * a, a / s, s - b, sqrt(abs(a)), -b, a + 2.0])
     for x, y in zip(*outs):
         assert x.shape == y.shape and x.bits.dtype == fmt.bits_dtype == y.bits.dtype
         assert np.array_equal(x.bits, y.bits)
@@ -328,7 +328,7 @@ def test_cpu_nan_rule_that_native_paths_rely_on(fmt):
     assert [int(v) for v in (a + b).bits] == want_add
     assert fmt.default_nan == fmt.sign_bit | fmt.inf_bits | q
     assert int((b[4:] / a[4:]).bits[0]) == fmt.default_nan          # 0/0
-    assert int(fsqrt(Float.from_float(np.array([-1.0]), fmt)).bits[0]) == fmt.default_nan
+    assert int(sqrt(Float.from_float(np.array([-1.0]), fmt)).bits[0]) == fmt.default_nan
 
 
 def test_bitlen_exact_at_float64_rounding_edges():

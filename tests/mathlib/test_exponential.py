@@ -237,7 +237,7 @@ def test_fast_variant_error_is_the_fast_kernels(name):
     assert claim / 4 < rel.max() <= claim * 1.5
 
 
-def test_sqrt_is_fsqrt_in_both_variants():
+def test_sqrt_is_the_float_sqrt_in_both_variants():
     x = np.concatenate([bits_sample(1e-45, 3e38, 50_000, 16), [0.0, -0.0, -1.0, np.inf]])
     with np.errstate(invalid="ignore"):
         want = np.sqrt(x.astype(F32))
