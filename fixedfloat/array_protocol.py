@@ -7,25 +7,21 @@ is ``x + y``; ``np.sqrt(x)`` is ``ff.sqrt(x)``).  Mixed operands follow the
 operators' rules (``np.multiply(x, 3)`` is ``x * 3``, ``np.add(2.0, y)`` is
 ``2.0 + y``; Fixed with Float raises TypeError).
 
-==========================================  ==========================================
-ufunc                                        emulated operation
-==========================================  ==========================================
-add, subtract, multiply, divide (true_divide) ``+ - * /``
-remainder (mod)                              ``%``: RenderMan ``a - b*floor(a/b)``
-                                             (Float: each step rounded, not the exact
-                                             remainder)
-less, less_equal, greater, greater_equal,    ``< <= > >= == !=`` (numpy bool arrays)
-equal, not_equal
-negative, positive, absolute, square         ``-x``, ``+x`` (a copy, no cycles),
-                                             ``abs(x)``, ``x * x``
-sqrt, floor, ceil, trunc, rint               ``ff.sqrt`` ... ``ff.rint``
-fmin, fmax                                   ``ff.minimum``, ``ff.maximum``
-minimum, maximum                             Fixed only (no NaNs; for Float they differ
-                                             from the PE's minNum on NaN: use fmin/fmax)
-fabs                                         Float only: ``abs(x)``
-left_shift, right_shift                      Fixed only: ``x << n``, ``x >> n``
-ldexp, frexp                                 Float only: ``ff.ldexp``, ``ff.frexp``
-==========================================  ==========================================
+Routed ufuncs (``UFUNCS``):
+
+* add, subtract, multiply, divide (= true_divide): ``+ - * /``
+* remainder (= mod): ``%``, RenderMan's ``a - b*floor(a/b)`` (Float: each step
+  rounded, not numpy's exact remainder)
+* less, less_equal, greater, greater_equal, equal, not_equal: ``< <= > >= == !=``
+  (numpy bool arrays)
+* negative, positive, absolute, square: ``-x``, ``+x`` (a copy, no cycles),
+  ``abs(x)``, ``x * x``
+* sqrt, floor, ceil, trunc, rint: ``ff.sqrt`` ... ``ff.rint``
+* fmin, fmax: ``ff.minimum``, ``ff.maximum``
+* minimum, maximum: Fixed only (no NaNs there; on Float numpy's NaN rule differs
+  from the PE's IEEE minNum/maxNum: use fmin/fmax)
+* fabs: Float only (``abs(x)``); left_shift, right_shift: Fixed only
+  (``x << n``, ``x >> n``); ldexp, frexp: Float only (``ff.ldexp``, ``ff.frexp``)
 
 Every other ufunc, any keyword (``out=``, ``where=``, ``dtype=``, ...) and every
 ufunc method other than a call (``np.add.reduce``, ``.accumulate``, ``.outer``,
