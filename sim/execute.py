@@ -580,10 +580,10 @@ def _store_components(region: Region, dst: int, comps, fmt) -> None:
 
 @register(VectorCall)
 def _vector_call(ins: VectorCall, region: Region) -> None:
-    fn, ntriples, _ = vector.FUNCTIONS[ins.func]
+    fn = vector.FUNCTIONS[ins.func]
     x = _floats(region, ins.args, ins.fmt)
     with ff.rounding(FLOAT_ROUNDING):
-        out = fn(*[x[3 * k:3 * k + 3] for k in range(ntriples)])
+        out = fn(*[x[3 * k:3 * k + 3] for k in range(ins.triple_arguments())])
     _store_components(region, ins.dst, out, ins.fmt)
 
 

@@ -111,7 +111,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Union
 
-from fixedfloat import FixedFormat, FloatFormat
+from fixedfloat import FLOAT32, FixedFormat, FloatFormat
 from fixedfloat.fixed_format import (abs_format, add_format, div_format, minmax_format,
                                      mod_format, mul_format, neg_format, sqrt_format, sub_format)
 from fixedfloat.costs import MICRO_OP_CYCLES
@@ -540,7 +540,6 @@ class MathCall(Instruction):
         if self.variant not in ("exact", "fast"):
             raise ValueError(f"MathCall variant must be 'exact' or 'fast', got {self.variant!r}")
         if self.fmt is None:
-            from fixedfloat import FLOAT32
             object.__setattr__(self, "fmt", FLOAT32)
         _ffmt("fmt", self.fmt)
 
@@ -669,6 +668,17 @@ def _components(name, args) -> None:
         _addr(f"{name}[{i}]", a)
 
 
+#: The vector builtins (``sim.vector``): name -> (triple arguments, result
+#: components).  The arities are part of the instruction set; ``sim.vector``
+#: implements the functions.
+VECTOR_FUNCTIONS = {"dot": (2, 1), "cross": (2, 3), "length": (1, 1), "distance": (2, 1),
+                    "normalize": (1, 3), "faceforward": (2, 3), "reflect": (2, 3)}
+
+#: The light models (``sim.vector.light_model``): name -> the number of Float
+#: argument components it takes before L and Cl.
+LIGHT_MODEL_ARGS = {"ambient": 0, "diffuse": 3, "specular": 7, "phong": 7}
+
+
 @dataclass(frozen=True)
 class VectorCall(Instruction):
     """``dst.. = sim.vector.<func>(args)``: ``args`` are the addresses of the
@@ -681,23 +691,23 @@ class VectorCall(Instruction):
     fmt: FloatFormat = None
 
     def __post_init__(self):
-        from .vector import FUNCTIONS
-        if self.func not in FUNCTIONS:
+        if self.func not in VECTOR_FUNCTIONS:
             raise ValueError(f"unknown vector function {self.func!r}; expected one of "
-                             f"{sorted(FUNCTIONS)}")
+                             f"{sorted(VECTOR_FUNCTIONS)}")
         _addr("dst", self.dst)
         _components("args", self.args)
-        n = FUNCTIONS[self.func][1] * 3
+        n = self.triple_arguments() * 3
         if len(self.args) != n:
             raise ValueError(f"{self.func} takes {n} component addresses, got {len(self.args)}")
         if self.fmt is None:
-            from fixedfloat import FLOAT32
             object.__setattr__(self, "fmt", FLOAT32)
         _ffmt("fmt", self.fmt)
 
+    def triple_arguments(self) -> int:
+        return VECTOR_FUNCTIONS[self.func][0]
+
     def result_components(self) -> int:
-        from .vector import FUNCTIONS
-        return FUNCTIONS[self.func][2]
+        return VECTOR_FUNCTIONS[self.func][1]
 
     def touches(self):
         n = self.fmt.nbytes
@@ -721,21 +731,20 @@ class LightModel(Instruction):
     variant: str = "exact"
 
     def __post_init__(self):
-        from .vector import MODEL_ARGS
         if self.variant not in ("exact", "fast"):
             raise ValueError(f"LightModel variant must be 'exact' or 'fast', got {self.variant!r}")
-        if self.model not in MODEL_ARGS:
+        if self.model not in LIGHT_MODEL_ARGS:
             raise ValueError(f"unknown light model {self.model!r}; expected one of "
-                             f"{sorted(MODEL_ARGS)}")
+                             f"{sorted(LIGHT_MODEL_ARGS)}")
         _addr("dst", self.dst)
         for n in ("args", "L", "Cl"):
             _components(n, getattr(self, n))
-        if len(self.args) != MODEL_ARGS[self.model] or len(self.L) != 3 or len(self.Cl) != 3:
-            raise ValueError(f"{self.model} takes {MODEL_ARGS[self.model]} argument components "
+        n = LIGHT_MODEL_ARGS[self.model]
+        if len(self.args) != n or len(self.L) != 3 or len(self.Cl) != 3:
+            raise ValueError(f"{self.model} takes {n} argument components "
                              f"and 3 each for L and Cl, got {len(self.args)}, {len(self.L)}, "
                              f"{len(self.Cl)}")
         if self.fmt is None:
-            from fixedfloat import FLOAT32
             object.__setattr__(self, "fmt", FLOAT32)
         _ffmt("fmt", self.fmt)
 
@@ -769,7 +778,6 @@ class ConeTest(Instruction):
         if len(self.L) != 3:
             raise ValueError("ConeTest takes 3 component addresses for L")
         if self.fmt is None:
-            from fixedfloat import FLOAT32
             object.__setattr__(self, "fmt", FLOAT32)
         _ffmt("fmt", self.fmt)
 

@@ -76,15 +76,15 @@ def reflect(i: VEC, n: VEC) -> VEC:
     return [x - t * y for x, y in zip(i, n)]
 
 
-FUNCTIONS = {"dot": (dot, 2, 1), "cross": (cross, 2, 3), "length": (length, 1, 1),
-             "distance": (distance, 2, 1), "normalize": (normalize, 1, 3),
-             "faceforward": (faceforward, 2, 3), "reflect": (reflect, 2, 3)}
-"""name -> (function, number of triple arguments, result components)."""
+#: name -> function; the arities (triple arguments, result components) are
+#: the instruction set's (``sim.isa.VECTOR_FUNCTIONS``).
+FUNCTIONS = {"dot": dot, "cross": cross, "length": length, "distance": distance,
+             "normalize": normalize, "faceforward": faceforward, "reflect": reflect}
 
 
 def _pow(x: Float, y: Float, variant: str) -> Float:
-    from sim.execute import math_function
-    return math_function("pow")(x, y, variant=variant)
+    import mathlib                  # late, like sim.execute: importing sim loads no mathlib
+    return mathlib.pow(x, y, variant=variant)
 
 
 def _zero3(like: Float) -> VEC:
@@ -120,14 +120,10 @@ def light_model(model: str, args: VEC, L: VEC, Cl: VEC, ambient_light: bool,
     return [c * k for c in Cl]
 
 
-#: Number of Float arguments (components) each model takes before L and Cl.
-MODEL_ARGS = {"ambient": 0, "diffuse": 3, "specular": 7, "phong": 7}
-
-
 def cone(L: VEC, axis: VEC, cos_angle: Float):
     """Lanes whose ``L`` is within the cone: ``normalize(L).normalize(axis) > cos_angle``."""
     return dot(normalize(L), normalize(axis))[0] > cos_angle
 
 
-__all__ = ["FUNCTIONS", "MODEL_ARGS", "cone", "cross", "distance", "dot", "faceforward", "length",
+__all__ = ["FUNCTIONS", "cone", "cross", "distance", "dot", "faceforward", "length",
            "light_model", "normalize", "reflect"]
