@@ -53,7 +53,7 @@ def numpy_brick(g, width=F(0.25), height=F(0.08), mortar=F(0.01), Ka=F(1), Kd=F(
 
 
 def run() -> dict:
-    from pfman.compile_cli import compile_file
+    from pfman import compile_file
     from pfman.runtime import Shader
     from reports.table1 import CORPUS, LIGHTS
     from sim import Region

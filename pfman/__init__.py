@@ -1,125 +1,29 @@
-"""pfman: the PixelFlow shading-language compiler (front end).
+"""pfman: the PixelFlow shading-language compiler and the host side that runs it.
 
-Public API:
-    check_source(text, filename="<input>") -> CheckResult
-    parse_source(text, filename="<input>") -> ParseResult
-    check_file(path) -> CheckResult
+    result = pfman.check_source(text, "brick.pf")     # diagnostics, checked AST
+    compiled = pfman.compile_file("brick.pf")         # allocated SSA IR
+    shader = pfman.runtime.Shader(compiled)           # streams on a sim.Region
 
-`CheckResult.program` is the checked AST (pfman.ast): every expression node
-has `.type` (pfman.types.Type), `.uniform` (bool), `.varying_origin` and `.span`;
-fixed-point expressions also have `.fixed_bottom_up` and `.fixed_final`
-(pfman.widths).  Each `ShaderDef` has `.globals_used` (name -> GlobalUse).
-`CheckResult.diagnostics` lists every error and warning in source order;
-`.ok` is True when there are no errors.  When the parser reports syntax
-errors the checker is not run (its findings would mostly be follow-on noise),
-so `.program` is then an unchecked (partial) AST.  No function here raises for bad
-shader source: everything becomes a diagnostic.
+The pipeline (pfman.pipeline; one pass per module): ``lexer`` -> ``parser``
+-> ``checker`` (types, uniform/varying) -> ``widths`` (fixed-point widths,
+seed 6.3.2) -> ``lower`` (the IR of ``ir``) -> ``ssa`` -> ``liveness`` ->
+``allocate`` (pixel memory, seed 6.3.3).  Then ``codegen`` writes the host
+Python that computes the uniform values (with the library in ``host``) and
+emits the SIMD instruction stream (``sim.isa``), and ``runtime`` runs it.
+``cli`` is the ``pfman`` command, a layer over this library.
+
+Public API (from pfman.pipeline): ``parse_source``, ``check_source``,
+``check_file``, ``compile_source``, ``compile_file``, ``ParseResult``,
+``CheckResult``, ``CompiledShader``, ``CompileError``, ``Diagnostic``.  The
+checking functions never raise for bad shader source (everything becomes a
+diagnostic); the compiling ones raise ``CompileError``.
 """
 from __future__ import annotations
 
-import sys
-from dataclasses import dataclass
+from .diagnostics import Diagnostic
+from .lower import CompileError
+from .pipeline import (CheckResult, CompiledShader, ParseResult, check_file, check_source,
+                       compile_file, compile_source, parse_source)
 
-from . import ast
-from .diagnostics import Diagnostic, DiagnosticSink, TooManyErrors
-
-__all__ = ["check_source", "parse_source", "check_file", "CheckResult", "ParseResult", "Diagnostic"]
-
-# Expression trees may legitimately be MAX_NESTING (256) levels deep and each
-# level costs a few Python frames in the checker; make sure that fits.
-_RECURSION_LIMIT = 20000
-
-
-@dataclass
-class ParseResult:
-    program: ast.Program | None
-    diagnostics: list[Diagnostic]
-    source: object
-
-    @property
-    def ok(self) -> bool:
-        return not any(d.severity == "error" for d in self.diagnostics)
-
-    @property
-    def errors(self) -> list[Diagnostic]:
-        return [d for d in self.diagnostics if d.severity == "error"]
-
-    @property
-    def warnings(self) -> list[Diagnostic]:
-        return [d for d in self.diagnostics if d.severity == "warning"]
-
-    def render(self) -> str:
-        return "\n".join(d.render() for d in self.diagnostics)
-
-
-class CheckResult(ParseResult):
-    pass
-
-
-def _with_recursion_room(function):
-    def wrapper(*args, **kwargs):
-        old = sys.getrecursionlimit()
-        if old < _RECURSION_LIMIT:
-            sys.setrecursionlimit(_RECURSION_LIMIT)
-        try:
-            return function(*args, **kwargs)
-        finally:
-            if old < _RECURSION_LIMIT:
-                sys.setrecursionlimit(old)
-    wrapper.__doc__ = function.__doc__
-    wrapper.__name__ = function.__name__
-    return wrapper
-
-
-def _parse(text: str, filename: str, sink: DiagnosticSink):
-    from .lexer import tokenize
-    from .parser import parse_tokens
-    from .source import SourceFile
-    source = SourceFile(filename, text)
-    program = None
-    try:
-        tokens = tokenize(source, sink)
-        lexical_errors = [d.span.start for d in sink.diagnostics if d.span is not None]
-        program = parse_tokens(tokens, sink, lexical_errors)
-    except TooManyErrors:
-        pass
-    return source, program
-
-
-@_with_recursion_room
-def parse_source(text: str, filename: str = "<input>") -> ParseResult:
-    """Lex and parse only (no checking)."""
-    sink = DiagnosticSink()
-    source, program = _parse(text, filename, sink)
-    return ParseResult(program, sink.sorted(), source)
-
-
-@_with_recursion_room
-def check_source(text: str, filename: str = "<input>") -> CheckResult:
-    """Lex, parse, check and run fixed-point width inference."""
-    from .checker import check_program
-    from .widths import trim_program
-    sink = DiagnosticSink()
-    source, program = _parse(text, filename, sink)
-    # Checking a program with syntax errors mostly produces follow-on noise
-    # (names whose declarations failed to parse), so it is skipped.
-    if program is not None and not sink.has_errors:
-        try:
-            check_program(program, sink)
-            trim_program(program)
-        except TooManyErrors:
-            pass
-    return CheckResult(program, sink.sorted(), source)
-
-
-def check_file(path: str) -> CheckResult:
-    with open(path, encoding="utf-8", errors="replace") as handle:
-        text = handle.read()
-    return check_source(text, path)
-
-
-# The back end (issue 6): check -> IR -> SSA -> lifetimes -> pixel-memory allocation.
-from .compile_cli import CompiledShader, compile_file, compile_source  # noqa: E402
-from .lower import CompileError  # noqa: E402
-
-__all__ += ["compile_source", "compile_file", "CompiledShader", "CompileError"]
+__all__ = ["check_source", "parse_source", "check_file", "CheckResult", "ParseResult", "Diagnostic",
+           "compile_source", "compile_file", "CompiledShader", "CompileError"]

@@ -8,17 +8,29 @@ Subcommands:
     pfman check FILE...               check shaders, print diagnostics
     pfman check --dump-widths FILE    also print fixed-point formats per expression
     pfman parse --dump-ast FILE       print the AST (the golden-file format)
-    pfman compile FILE --emit {ir,ssa,python,stream,memory}   (pfman.compile_cli)
-    pfman info FILE                   parameters, memory map, cost (pfman.info_cli)
+    pfman compile FILE --emit {ir,ssa,python,stream,memory}
+                                      the back end's stages (memory map by default)
+    pfman info FILE [--set NAME=VALUE]... [--light FILE[:NAME=VALUE;...]]... [--fast] [--json]
+                                      parameters, memory map, cost (pfman.info)
 
-To add a subcommand (e.g. `compile`, `info`): write `add_<name>_command(subparsers)`
-that registers a parser with `set_defaults(handler=...)`, and append it to
-SUBCOMMANDS.  A handler takes the parsed args and returns an exit code.
+A thin layer over the library (pfman.pipeline, pfman.codegen, pfman.info):
+nothing in pfman imports this module.  To add a subcommand: write
+`add_<name>_command(subparsers)` that registers a parser with
+`set_defaults(handler=...)`, and append it to SUBCOMMANDS.  A handler takes the
+parsed args and returns an exit code.
 """
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+
+from . import codegen, info
+from .allocate import DEFAULT_PIXEL_MEMORY
+from .dump import dump_ast
+from .lower import CompileError
+from .pipeline import check_source, compile_source, parse_source
+from .widths import dump_widths
 
 EXIT_OK = 0
 EXIT_ERRORS = 1
@@ -39,9 +51,12 @@ def _print_diagnostics(result) -> None:
         print(diagnostic.render(), file=sys.stderr)
 
 
+def _print_compile_error(error: CompileError) -> None:
+    for diagnostic in getattr(error, "diagnostics", [error.diagnostic]):
+        print(diagnostic.render(), file=sys.stderr)
+
+
 def run_check(args) -> int:
-    from . import check_source
-    from .widths import dump_widths
     status = EXIT_OK
     for path in args.files:
         text = _read(path)
@@ -61,8 +76,6 @@ def run_check(args) -> int:
 
 
 def run_parse(args) -> int:
-    from . import parse_source
-    from .dump import dump_ast
     text = _read(args.file)
     if text is None:
         return EXIT_USAGE
@@ -90,17 +103,111 @@ def add_parse_command(subparsers) -> None:
     parser.set_defaults(handler=run_parse)
 
 
+EMITS = ("ir", "ssa", "python", "stream", "memory")
+
+
+def run_compile(args) -> int:
+    text = _read(args.file)
+    if text is None:
+        return EXIT_USAGE
+    try:
+        compiled = compile_source(text, args.file, args.memory, args.shader)
+    except CompileError as error:
+        _print_compile_error(error)
+        return EXIT_ERRORS
+    for warning in compiled.check.warnings:
+        print(warning.render(), file=sys.stderr)
+    if args.emit == "ir":
+        sys.stdout.write(compiled.ir_text)
+    elif args.emit == "ssa":
+        sys.stdout.write(compiled.ssa_text)
+    elif args.emit == "memory":
+        sys.stdout.write(compiled.memory_map)
+    elif args.emit == "python":
+        sys.stdout.write(codegen.emit_python(compiled))
+    else:
+        for instruction in codegen.stream(compiled):
+            print(instruction)
+    return EXIT_OK
+
+
 def add_compile_command(subparsers) -> None:
-    """`pfman compile` (pfman.compile_cli; imported here, when the parser is
-    built, because the back end imports this module's exit codes)."""
-    from .compile_cli import add_compile_command as add
-    add(subparsers)
+    parser = subparsers.add_parser("compile", help="compile a shader through the back end")
+    parser.add_argument("file", metavar="FILE", help="a pfman source file")
+    parser.add_argument("--emit", choices=EMITS, default="memory",
+                        help="what to print: the IR, the SSA form, the host Python, the SIMD "
+                             "instruction stream, or the pixel-memory map (default)")
+    parser.add_argument("--memory", type=int, default=DEFAULT_PIXEL_MEMORY, metavar="BYTES",
+                        help=f"pixel memory per PE (default {DEFAULT_PIXEL_MEMORY})")
+    parser.add_argument("--shader", default=None, help="the shader to compile when the file has several")
+    parser.set_defaults(handler=run_compile)
+
+
+def parse_value(text: str):
+    """``0.5`` -> float, ``1,2,3`` -> tuple of floats, anything else -> str."""
+    parts = text.split(",")
+    try:
+        nums = tuple(float(p) for p in parts)
+    except ValueError:
+        return text
+    return nums[0] if len(nums) == 1 else nums
+
+
+def parse_sets(items) -> dict:
+    """``["name=value", ...]`` (``--set``) -> {name: parse_value(value)}."""
+    out = {}
+    for item in items or []:
+        if "=" not in item:
+            raise ValueError(f"--set expects name=value, got {item!r}")
+        name, value = item.split("=", 1)
+        out[name.strip()] = parse_value(value.strip())
+    return out
+
+
+def run_info(args) -> int:
+    try:
+        uniforms = parse_sets(args.set)
+    except ValueError as e:
+        print(f"pfman: error: {e}", file=sys.stderr)
+        return EXIT_USAGE
+    text = _read(args.file)
+    if text is None:
+        return EXIT_USAGE
+    try:
+        compiled = compile_source(text, args.file)
+        lights = []
+        for spec in args.light or []:
+            path, _, sets = spec.partition(":")
+            ltext = _read(path)
+            if ltext is None:
+                return EXIT_USAGE
+            lights.append((compile_source(ltext, path), parse_sets(sets.split(";") if sets else [])))
+    except CompileError as error:
+        _print_compile_error(error)
+        return EXIT_ERRORS
+    try:
+        described = info.describe(compiled, uniforms, lights, "fast" if args.fast else "exact")
+    except (KeyError, ValueError, TypeError, MemoryError, NotImplementedError) as e:
+        print(f"pfman: error: {e}", file=sys.stderr)
+        return EXIT_ERRORS
+    if args.json:
+        print(json.dumps(described, indent=2))
+    else:
+        sys.stdout.write(info.render(described))
+    return EXIT_OK
 
 
 def add_info_command(subparsers) -> None:
-    """`pfman info` (pfman.info_cli; imported lazily like compile)."""
-    from .info_cli import add_info_command as add
-    add(subparsers)
+    parser = subparsers.add_parser("info", help="parameters, memory map and cost of a shader")
+    parser.add_argument("file", metavar="FILE", help="a pfman source file (one shader)")
+    parser.add_argument("--set", action="append", metavar="NAME=VALUE",
+                        help="a uniform parameter value (numbers: 0.5 or 1,2,3)")
+    parser.add_argument("--light", action="append", metavar="FILE[:NAME=VALUE;...]",
+                        help="run a surface with this light (repeatable)")
+    parser.add_argument("--fast", action="store_true",
+                        help="use mathlib's fast variants (seed 6.1.4) for the timing")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+    parser.set_defaults(handler=run_info)
 
 
 SUBCOMMANDS = [add_check_command, add_parse_command, add_compile_command, add_info_command]

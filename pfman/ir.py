@@ -59,7 +59,7 @@ broadcast to the other operand's shape.  Opcodes:
 ``insert``         result = args[0] with element args[1] replaced by args[2]
 ``call``           result = attrs["callee"](*args); attrs["callee_kind"] is
                    "mathlib" (sin, sqrt, noise, ... evaluated on the array;
-                   its scratch memory is `pfman.allocate.call_scratch_bytes`),
+                   its scratch memory is `pfman.scratch.call_scratch_bytes`),
                    "builtin" (min, clamp, normalize, faceforward, texture
                    (args: name, s, t -- lowering adds the implicit s and t),
                    transform (args: space name, value), ... expanded by

@@ -31,7 +31,7 @@ Results: ``webs`` (list of `Web`: members, uniform, nbytes, start, end,
 name), ``web_of[id(value)]``, ``points`` (number of points), ``op_point``
 (id(op) -> point), ``point_span`` (point -> source span), ``scratch``
 (point -> bytes that a call at that point needs, from
-pfman.allocate.call_scratch_bytes), and `live_bytes(point)`, `max_live()`.
+pfman.scratch.call_scratch_bytes), and `live_bytes(point)`, `max_live()`.
 Only varying local/temporary webs are pixel-memory webs (``in_pixel_memory``);
 parameters and standard globals live in the fixed area, uniforms on the host.
 """
@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 
 from .source import Span
 from .ir import Block, If, IRShader, Loop, Op, Value, sub_blocks
+from .scratch import op_scratch_bytes
 
 
 @dataclass(eq=False)
@@ -218,9 +219,9 @@ def _end(span):
 def analyze(shader: IRShader, scratch_of=None) -> Lifetimes:
     """Webs and live intervals of an SSA shader (see the module docstring).
     `scratch_of(op) -> bytes` gives a call's scratch need (default:
-    pfman.allocate.call_scratch_bytes for varying calls)."""
+    pfman.scratch.call_scratch_bytes for varying calls)."""
     if scratch_of is None:
-        from .allocate import op_scratch_bytes as scratch_of
+        scratch_of = op_scratch_bytes
     n = _Numberer()
     n.block(shader.body)
     uf = _UnionFind()

@@ -59,7 +59,7 @@ from .ir import (Block, Const, If, Illuminance, Illuminate, IRParam, IRShader, L
 from .types import BOOL_T, COLOR_T, FLOAT, FLOAT_T, STRING_T, FixedFormat, Type
 
 #: Builtins evaluated by mathlib on the array (seed 6.1.4); their scratch
-#: memory comes from pfman.allocate.call_scratch_bytes.
+#: memory comes from pfman.scratch.call_scratch_bytes.
 MATHLIB_FUNCTIONS = frozenset({"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "exp2",
                                "log", "log2", "pow", "sqrt", "noise"})
 SHADING_MODELS = frozenset({"ambient", "diffuse", "specular", "phong"})

@@ -361,7 +361,7 @@ def _light(item) -> tuple:
     if isinstance(lt, str):
         if lt not in _CORPUS_LIGHTS:
             from pathlib import Path
-            from .compile_cli import compile_file
+            from .pipeline import compile_file
             path = Path(__file__).resolve().parent / "corpus" / f"{lt}.pf"
             if not path.exists():
                 raise FileNotFoundError(f"no corpus light {lt!r} (looked for {path})")

@@ -1,6 +1,6 @@
 """Table 1: bytes free and time per 128x64 region, per corpus surface shader.
 
-Each surface is compiled (pfman.compile_cli), its streams generated with the
+Each surface is compiled (pfman.compile_file), its streams generated with the
 default uniform values and run (fast engine; the cycles are the microcode's)
 with a fixed light set, ``LIGHTS``: one ambient light and one point light --
 the paper does not say which lights its Table 1 used (``pfman.runtime.
@@ -43,7 +43,7 @@ _W, _H = 8, 4
 def measure(name: str, lights=LIGHTS) -> dict:
     """One row: compile, run one region, count bytes and cycles (exact math,
     and with mathlib's fast variants as ``us_fast``)."""
-    from pfman.compile_cli import compile_file
+    from pfman import compile_file
     from pfman.runtime import Shader, region_cost
     compiled = compile_file(str(CORPUS / f"{name}.pf"))
     surf = Shader(compiled)

@@ -6,7 +6,7 @@ triple is ``[x, y, z]``, a scalar ``[v]``) and is a fixed sequence of
 its cycles come from the cost table and do not depend on the data.  The
 ``VectorCall`` and ``LightModel`` instructions (``sim.isa``) run them; the
 temporaries live in the scratch bytes the compiler reserves for calls
-(``pfman.allocate.call_scratch_bytes``).
+(``pfman.scratch.call_scratch_bytes``).
 
 =================  ==========================================================
 ``dot(a, b)``      ``(a0*b0 + a1*b1) + a2*b2``

@@ -3,7 +3,7 @@ varying conditionals and ?:, uniform loops, fixed-point arithmetic."""
 
 import numpy as np
 
-from pfman.compile_cli import compile_source
+from pfman import compile_source
 from pfman.runtime import Shader
 from sim import Region, isa
 

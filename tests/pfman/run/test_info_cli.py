@@ -21,7 +21,7 @@ def test_info_lists_parameters_memory_and_cost(capsys):
 
 
 def test_info_json_matches_allocation_and_changes_with_uniforms(capsys):
-    import pfman.compile_cli as cc
+    import pfman as cc
     path = str(CORPUS / "mandelbrot_float.pf")
     used = cc.compile_file(path).allocation.used_bytes
     runs = {}

@@ -34,7 +34,7 @@ sys.path.insert(0, str(HERE))
 import shader_oracles as O  # noqa: E402
 import shader_scene as S  # noqa: E402
 
-import pfman.compile_cli as cc  # noqa: E402
+import pfman as cc  # noqa: E402
 from pfman.runtime import Shader  # noqa: E402
 from sim import Region  # noqa: E402
 

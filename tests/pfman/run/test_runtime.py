@@ -13,7 +13,7 @@ import test_run_corpus as T  # noqa: E402
 import fixedfloat as ff  # noqa: E402
 import pfman.codegen as cg  # noqa: E402
 from pfman.allocate import MemoryBudgetError  # noqa: E402
-from pfman.compile_cli import compile_source  # noqa: E402
+from pfman import compile_source  # noqa: E402
 from pfman.lower import CompileError  # noqa: E402
 from pfman.runtime import Shader  # noqa: E402
 from sim import ExternalNameError, Region, externals, isa  # noqa: E402
@@ -145,7 +145,7 @@ def test_fast_math_variant_is_cheaper_and_close():
     Tolerance 2e-3 (observed 4e-4): the fast variants match value and slope
     only at the ends of the reduced range; their error (mathlib's precision
     report) is amplified by the exponent 1/roughness = 10 here."""
-    import pfman.compile_cli as cc
+    import pfman as cc
     import shader_oracles as O
     compiled = cc.compile_file(str(T.CORPUS / "plastic.pf"))
     g = S.surface_inputs(8, 4)
