@@ -31,18 +31,20 @@ instructions of the SIMD array (``sim.isa``) for the varying ones:
 streams of one generation concatenated (in order); ``streams(...)`` keeps
 them apart.
 
-Host arithmetic: ``float`` uniforms are numpy float32 (IEEE binary32, one
-rounding per op, like the PA-8000's single precision); fixed uniforms are
-exact fractions truncated (floor) to their format's grid and wrapped to its
-range after every op (the width pass's store rule).  Uniform math functions
-use numpy's float32 libm (mathlib's fitted versions are for the array).
+Host arithmetic is pfman.host's (the generated code sees it as ``h``, in an
+explicit namespace): float uniforms are binary32, fixed ones exact on their
+format's grid, and uniform math runs the array's own mathlib / sim.vector
+definitions with the shader's ``variant``, charging no PE cycles -- a uniform
+expression gives the bits the same expression computed varying gives.
+``load_generator`` registers the generated source with ``linecache``: a
+traceback through ``generate`` shows the generated lines.
 
 Addresses: every varying value's byte address is the allocation's plus
 ``base``, except the fixed-area globals named in ``fixed_at`` (name ->
 absolute address): a light's ``Ps``, ``L`` and ``Cl`` are placed in the
 surface's communication area that way, its working area above the surface's
-high-water mark.  Coordinate
-spaces are all identical in this issue: ``transform`` family calls copy.
+high-water mark.  Coordinate spaces are all identical in this issue:
+``transform`` family calls copy.
 Fixed-point arguments of builtins with a float result (mix, smoothstep,
 step, the vector builtins, mathlib calls) arrive converted to float
 (pfman.lower); the shading helpers with a fixed result (min, max, clamp,
@@ -56,22 +58,22 @@ pow (seed 6.1.4: the language has no per-call syntax for it).
 """
 from __future__ import annotations
 
-import math
+import hashlib
+import linecache
 from fractions import Fraction
-
-import numpy as np
 
 import fixedfloat as ff
 from fixedfloat import FLOAT32
+from sim import isa as _isa
 
-from . import ir
+from . import host, ir
+from .diagnostics import Diagnostic
+from .host import Source, count
 from .ir import Const, If, Illuminance, Illuminate, Loop, Op
 from .types import BOOL, FLOAT, STRING, FixedFormat as PfFixed
 
 F32 = FLOAT32
 BOOL_FMT = ff.FixedFormat(8, 0, False)       # a varying bool: one 0/1 byte
-BINARY = ("add", "sub", "mul", "div", "mod")
-COMPARE = ("lt", "le", "gt", "ge", "eq", "ne")
 #: mathlib.shading helpers run on the array as MathCall (componentwise).
 SHADING_HELPERS = ("min", "max", "clamp", "mix", "step", "smoothstep", "abs", "sign", "floor",
                    "ceil", "mod")
@@ -84,7 +86,6 @@ class CodegenError(Exception):
     the source line and a caret); ``.diagnostic`` holds it."""
 
     def __init__(self, message: str, span=None):
-        from .diagnostics import Diagnostic
         self.message, self.span = message, span
         self.diagnostic = Diagnostic("error", message, span)
         super().__init__(self.diagnostic.render() if span is not None else message)
@@ -121,277 +122,12 @@ def elem_fmt(t):
     raise CodegenError(f"no pixel-memory format for {t}")
 
 
-def count(t) -> int:
-    n = 1
-    for k in t.shape:
-        n *= k
-    return n
-
-
 def is_float(t) -> bool:
     return t.base == FLOAT
 
 
 def is_fixed(t) -> bool:
     return isinstance(t.base, PfFixed)
-
-
-# ============================================================== host arithmetic
-# Used by the generated code as ``h.<fn>``.  Host values: float -> np.float32
-# (arrays: float32 ndarray), fixed -> Fraction (arrays: tuple), bool, str.
-
-def _grid(x: Fraction, fmt: PfFixed) -> Fraction:
-    scaled = x * Fraction(2) ** fmt.exp
-    n = scaled.numerator // scaled.denominator
-    span = 1 << fmt.size
-    n = (n - fmt.min_int) % span + fmt.min_int
-    return Fraction(n) / Fraction(2) ** fmt.exp
-
-
-def _scalar(x, t):
-    if t.base == FLOAT:
-        return np.float32(float(x))
-    if isinstance(t.base, PfFixed):
-        return _grid(Fraction(x) if not isinstance(x, (np.floating, float)) else
-                     Fraction(float(x)), t.base)
-    if t.base == BOOL:
-        return bool(x)
-    if t.base == STRING:
-        return str(x)
-    raise CodegenError(f"no host representation for {t}")
-
-
-def value(x, t):
-    """Convert a Python/numpy value (or Const value) to the host form of ``t``."""
-    if isinstance(x, Const):
-        x = x.value
-    n = count(t)
-    if t.shape:
-        if isinstance(x, (str, bytes)):
-            raise CodegenError(f"a string cannot be a {t}")
-        flat = np.asarray(x, dtype=object).reshape(-1) if np.ndim(x) else [x] * n
-        if len(flat) == 1 and n > 1:
-            flat = list(flat) * n
-        if len(flat) != n:
-            raise ValueError(f"expected {n} values for {t}, got {len(flat)}")
-        items = [_scalar(v, t) for v in flat]
-        return np.array(items, dtype=np.float32) if t.base == FLOAT else tuple(items)
-    if np.ndim(x) and np.size(x) == 1:
-        x = np.asarray(x, dtype=object).reshape(-1)[0]
-    return _scalar(x, t)
-
-
-def _elems(x, n):
-    if isinstance(x, (np.ndarray, tuple, list)):
-        if len(x) == n:
-            return list(x)
-        if len(x) == 1:
-            return list(x) * n
-        raise ValueError(f"shape mismatch: {len(x)} elements for {n}")
-    return [x] * n
-
-
-def _pack(items, t):
-    if not t.shape:
-        return items[0]
-    return np.array(items, dtype=np.float32) if t.base == FLOAT else tuple(items)
-
-
-def _num(x, t):
-    """A host element as float32 or Fraction for the op's type."""
-    if t.base == FLOAT:
-        return np.float32(float(x))
-    return Fraction(x) if not isinstance(x, (float, np.floating)) else Fraction(float(x))
-
-
-_PY = {"add": lambda a, b: a + b, "sub": lambda a, b: a - b, "mul": lambda a, b: a * b,
-       "div": lambda a, b: a / b}
-
-
-def arith(op, t, a, b=None):
-    """Host ``a op b`` (componentwise) in the result type ``t``."""
-    n = count(t)
-    out = []
-    for x, y in zip(_elems(a, n), _elems(b, n) if b is not None else [None] * n):
-        x = _num(x, t)
-        y = _num(y, t) if y is not None else None
-        if op == "neg":
-            r = -x
-        elif op == "mod":
-            if t.base == FLOAT:
-                with np.errstate(all="ignore"):
-                    r = np.float32(x - np.float32(y * np.floor(np.float32(x / y))))
-            else:
-                r = x - y * math.floor(x / y) if y != 0 else Fraction(0)
-        elif t.base != FLOAT and op == "div" and y == 0:
-            r = Fraction(0)
-        else:
-            with np.errstate(all="ignore"):
-                r = _PY[op](x, y)
-        out.append(_scalar(r, t))
-    return _pack(out, t)
-
-
-def convert(x, t):
-    """Host conversion to type ``t`` (a number to bool: nonzero)."""
-    if t.base == BOOL:
-        return x if isinstance(x, bool) else bool(np.any(np.asarray(x, dtype=float) != 0))
-    return value(list(x) if isinstance(x, np.ndarray) else x, t)
-
-
-def compare(op, a, b):
-    import operator
-    fn = {"lt": operator.lt, "le": operator.le, "gt": operator.gt, "ge": operator.ge,
-          "eq": operator.eq, "ne": operator.ne}[op]
-    if isinstance(a, str) or isinstance(b, str):
-        return fn(str(a), str(b))
-    if isinstance(a, (np.ndarray, tuple)) or isinstance(b, (np.ndarray, tuple)):
-        av, bv = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-        return bool(np.all(av == bv)) if op == "eq" else bool(np.any(av != bv)) if op == "ne" \
-            else bool(np.all(fn(av, bv)))
-    return bool(fn(float(a) if isinstance(a, np.floating) else a,
-                   float(b) if isinstance(b, np.floating) else b))
-
-
-def logic(op, a, b=None):
-    if op == "not":
-        return not a
-    return (a and b) if op == "and" else (a or b)
-
-
-def _f32v(x):
-    return np.asarray(x, dtype=np.float32).reshape(-1) if np.ndim(x) else np.float32(float(x))
-
-
-def dot(a, b):
-    a, b = _f32v([float(v) for v in a]), _f32v([float(v) for v in b])
-    return np.float32(np.float32(a[0] * b[0] + a[1] * b[1]) + np.float32(a[2] * b[2]))
-
-
-def cross(a, b):
-    a, b = _f32v([float(v) for v in a]), _f32v([float(v) for v in b])
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]], dtype=np.float32)
-
-
-_HOST_MATH = {"sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin, "acos": np.arccos,
-              "atan": np.arctan, "exp": np.exp, "exp2": np.exp2, "log": np.log, "log2": np.log2,
-              "sqrt": np.sqrt, "abs": np.abs, "floor": np.floor, "ceil": np.ceil,
-              "sign": np.sign}
-
-
-def call(name, t, *args):
-    """A uniform builtin / mathlib call on the host (float32; see module doc)."""
-    f = [np.asarray([float(v) for v in a], dtype=np.float32) if isinstance(a, (np.ndarray,
-         tuple, list)) else a for a in args]
-    with np.errstate(all="ignore"):
-        if name == "transform" or name in ("vtransform", "ntransform"):
-            return value(f[-1], t)
-        if name in _HOST_MATH and len(f) == 1:
-            r = _HOST_MATH[name](np.float32(f[0]) if np.ndim(f[0]) == 0 else f[0])
-        elif name in ("atan", "atan2") and len(f) == 2:
-            r = np.arctan2(np.float32(f[0]), np.float32(f[1]))
-        elif name == "log" and len(f) == 2:
-            r = np.float32(np.log(np.float32(f[0])) / np.log(np.float32(f[1])))
-        elif name == "pow":
-            r = np.power(np.float32(f[0]), np.float32(f[1]))
-        elif name == "radians":
-            r = np.float32(f[0]) * np.float32(math.pi / 180)
-        elif name == "degrees":
-            r = np.float32(f[0]) * np.float32(180 / math.pi)
-        elif name == "length":
-            r = np.sqrt(dot(f[0], f[0]))
-        elif name == "normalize":
-            r = f[0] / np.sqrt(dot(f[0], f[0]))
-        elif name == "distance":
-            d = f[0] - f[1]
-            r = np.sqrt(dot(d, d))
-        elif name in ("min", "max"):
-            r = f[0]
-            for x in f[1:]:
-                r = np.fmin(r, x) if name == "min" else np.fmax(r, x)
-        elif name == "clamp":
-            r = np.fmin(np.fmax(f[0], f[1]), f[2])
-        elif name == "mix":
-            r = f[0] * (np.float32(1) - np.float32(f[2])) + f[1] * np.float32(f[2])
-        elif name == "step":
-            r = np.float32(0.0 if float(f[1]) < float(f[0]) else 1.0)
-        elif name == "smoothstep":
-            e0, e1, x = (float(v) for v in f)
-            if x < e0:
-                r = 0.0
-            elif x >= e1:
-                r = 1.0
-            else:
-                s = np.float32((x - e0) / (e1 - e0))
-                r = s * s * (np.float32(3) - np.float32(2) * s)
-        elif name == "mod":
-            r = arith("mod", t, f[0], f[1])
-        elif name in ("xcomp", "ycomp", "zcomp"):
-            r = f[0][{"xcomp": 0, "ycomp": 1, "zcomp": 2}[name]]
-        elif name == "comp":
-            r = f[0][int(f[1])]
-        elif name == "noise":
-            from fixedfloat.cycles import muted
-            import mathlib
-            with muted():
-                coords = [ff.Float.from_float(np.atleast_1d(np.float32(c)).reshape(-1)[:1])
-                          for c in (f if len(f) > 1 or np.ndim(f[0]) == 0 else list(f[0]))]
-                r = mathlib.noise.noise_float(*coords).to_numpy()[0]
-        else:
-            raise CodegenError(f"the host cannot evaluate uniform {name}() yet")
-    return value(r if np.ndim(r) else np.float32(r), t)
-
-
-def index(a, i):
-    return a[int(i)]
-
-
-def insert(a, i, x, t):
-    items = list(_elems(a, count(t)))
-    items[int(i)] = x
-    return value(items, t)
-
-
-def select(c, a, b):
-    return a if c else b
-
-
-def truth(c) -> bool:
-    return bool(c)
-
-
-def broadcast_value(x, i):
-    """Element ``i`` of a host value for a Broadcast (a scalar repeats), as a
-    Python number: exact for float32 values and for fixed values on a dyadic
-    grid of at most 53 significant bits (the Broadcast rounds it to its format)."""
-    if isinstance(x, (np.ndarray, tuple, list)):
-        x = x[i] if len(x) > 1 else x[0]
-    if isinstance(x, (bool, np.bool_)):
-        return int(x)
-    return float(x)
-
-
-# ============================================================== the emitter
-
-class Emitter:
-    """Collects the instructions of each stream (used by generated code)."""
-
-    def __init__(self):
-        self.streams: list = []
-        self._stack: list = []
-
-    def begin(self, name: str) -> None:
-        self.streams.append((name, []))
-
-    def __call__(self, ins) -> None:
-        (self._stack[-1] if self._stack else self.streams[-1][1]).append(ins)
-
-    def open(self) -> None:
-        self._stack.append([])
-
-    def close(self) -> tuple:
-        return tuple(self._stack.pop())
 
 
 # ============================================================== generator
@@ -578,7 +314,7 @@ class _Gen:
         self.cone_at(self.comps(L), axis, angle)
 
     def cone_at(self, L: tuple, axis, angle: str) -> None:
-        cos = f"float(np.cos(np.float64({angle})))"
+        cos = f"h.cone_cosine({angle}, {self.variant!r})"
         if isinstance(axis, Const) or axis.uniform:
             self.w(f"E(ConeTest({L!r}, (), {cos}, "
                    f"axis_value=tuple(float(v) for v in {self.host(axis)})))")
@@ -670,41 +406,18 @@ class _Gen:
         fn(op)
 
     def host_op(self, op: Op) -> None:
-        r, a = op.result, op.args
+        r = op.result
         if r is None:
             if op.opcode == "output":
                 return
             raise CodegenError(f"uniform op {op.opcode} without a result", span=op.span)
-        t = f"T[{self.typ(r.type)}]"
-        A = [self.host(x) for x in a]
-        if op.opcode == "copy":
-            src = A[0]
-        elif op.opcode == "convert":
-            src = f"h.convert({A[0]}, {t})"
-        elif op.opcode in BINARY or op.opcode == "neg":
-            src = f"h.arith({op.opcode!r}, {t}, {', '.join(A)})"
-        elif op.opcode in COMPARE:
-            src = f"h.compare({op.opcode!r}, {A[0]}, {A[1]})"
-        elif op.opcode in ("and", "or", "not"):
-            src = f"h.logic({op.opcode!r}, {', '.join(A)})"
-        elif op.opcode in ("dot", "cross"):
-            src = f"h.value(h.{op.opcode}({A[0]}, {A[1]}), {t})"
-        elif op.opcode == "select":
-            src = f"h.select({A[0]}, {A[1]}, {A[2]})"
-        elif op.opcode == "index":
-            src = f"h.index({A[0]}, {A[1]})"
-        elif op.opcode == "insert":
-            src = f"h.insert({A[0]}, {A[1]}, {A[2]}, {t})"
-        elif op.opcode == "call":
-            if op.attrs.get("callee_kind") == "extern":
-                raise CodegenError("uniform calls of external functions are not supported yet",
-                                   span=op.span)
-            src = f"h.call({op.attrs['callee']!r}, {t}, {', '.join(A)})"
-        elif op.opcode == "output":
-            src = A[0]
-        else:
-            raise CodegenError(f"uniform op {op.opcode!r} is not supported yet", span=op.span)
-        self.w(f"{self.host(r)} = {src}")
+        t = Source(f"T[{self.typ(r.type)}]")
+        try:
+            call = host.form(op.opcode, op.attrs, t, [Source(self.host(x)) for x in op.args],
+                             self.variant)
+        except NotImplementedError as e:
+            raise CodegenError(str(e), span=op.span) from None
+        self.w(f"{self.host(r)} = {host.render(*call)}")
 
     # varying ops ----------------------------------------------------------
     def _move(self, dst: int, src: int, n: int) -> None:
@@ -725,7 +438,7 @@ class _Gen:
         fmt = elem_fmt(r.type)
         for i in range(count(r.type)):
             if isinstance(src, Const):
-                val = h_broadcast_const(src.value, i)
+                val = host.broadcast_value(src.value, i)
                 self.e(_isa.Broadcast(self.elem(r, i), fmt, val, overflow="saturate"))
             else:
                 self.w(f"E(Broadcast({self.elem(r, i)}, {fmt!r}, "
@@ -897,6 +610,8 @@ class _Gen:
                 raise CodegenError(f"{name}() with a {r.type} result is not supported yet",
                                    span=op.span)
             comps = tuple(c for a in op.args for c in self.comps(a))
+            if name == "atan" and len(comps) == 2:       # atan(y, x) is mathlib's atan2
+                name = "atan2"
             self.e(_isa.MathCall(name, self.addr(r), comps, variant=self.variant))
         elif name == "texture":
             self.texture(op)
@@ -931,23 +646,12 @@ class _Gen:
 
 
 
-def h_broadcast_const(v, i):
-    if isinstance(v, tuple):
-        v = v[i] if len(v) > 1 else v[0]
-    if isinstance(v, bool):
-        return int(v)
-    return float(v) if isinstance(v, Fraction) else v
-
-
 def _const_src(v) -> str:
     if isinstance(v, tuple):
         return "(" + "".join(_const_src(x) + ", " for x in v) + ")"
     if isinstance(v, Fraction):
         return f"Fraction({v.numerator}, {v.denominator})"
     return repr(v)
-
-
-from sim import isa as _isa  # noqa: E402  (after the helpers: sim imports fixedfloat only)
 
 
 # ============================================================== public API
@@ -976,18 +680,21 @@ def emit_python(compiled, base: int = 0, ps_addr: int | None = None,
 def load_generator(compiled, base: int = 0, ps_addr: int | None = None,
                    l_addr: int | None = None, fixed_at: dict | None = None,
                    variant: str = "exact"):
-    """``generate(U, AMBIENT=False)`` compiled from ``emit_python``'s source."""
+    """``generate(U, AMBIENT=False)`` compiled from ``emit_python``'s source and
+    run in ``pfman.host.namespace`` (nothing else is visible to it).  The source
+    is registered with ``linecache`` under its ``filename`` (``<pfman generated
+    KIND NAME DIGEST>``), so a traceback through generated code shows its lines."""
     src, types = _generated(compiled, base, ps_addr, l_addr, fixed_at, variant)
-    import sys
-    ns = {"h": sys.modules[__name__], "T": types, "Emitter": Emitter, "np": np,
-          "CodegenError": CodegenError,
-          "Fraction": Fraction, "F32": F32, "FloatFormat": ff.FloatFormat,
-          "FixedFormat": ff.FixedFormat}
-    ns.update({k: getattr(_isa, k) for k in dir(_isa) if isinstance(getattr(_isa, k), type)})
     shader, _ = parts(compiled)
-    exec(compile(src, f"<pfman generated: {shader.kind} {shader.name}>", "exec"), ns)
+    digest = hashlib.sha1(src.encode()).hexdigest()[:12]
+    filename = f"<pfman generated {shader.kind} {shader.name} {digest}>"
+    # mtime None: linecache.checkcache keeps the entry (there is no file to re-read)
+    linecache.cache[filename] = (len(src), None, src.splitlines(True), filename)
+    ns = host.namespace(types)
+    exec(compile(src, filename, "exec"), ns)
     fn = ns["generate"]
     fn.source = src
+    fn.filename = filename
     return fn
 
 
@@ -1012,48 +719,9 @@ def uniform_values(compiled, uniforms: dict | None = None) -> dict:
         elif p.value.type.base == STRING:
             out[p.name] = ""
         else:
-            d = _ast_default(compiled, shader.name, p.name)
-            if d is None:
-                raise ValueError(f"uniform parameter {p.name!r} of {shader.name} has no "
-                                 f"constant default; give its value")
-            out[p.name] = d
+            raise ValueError(f"uniform parameter {p.name!r} of {shader.name} has no "
+                             f"constant default; give its value")
     return out
-
-
-def _ast_default(compiled, shader_name: str, param: str):
-    """A parameter default the lowering did not fold (``point "shader" (0,0,0)``,
-    ``radians(30)``), evaluated on the host from the checked AST; None if it
-    is not a constant expression of literals, constructors and math calls."""
-    from . import ast as A
-    program = getattr(getattr(compiled, "check", None), "program", None)
-    if program is None:
-        return None
-    sh = next((x for x in program.shaders if x.name == shader_name), None)
-    par = next((x for x in (sh.params if sh else []) if x.name == param), None)
-    if par is None or par.default is None:
-        return None
-
-    def ev(e):
-        if isinstance(e, A.NumberLit):
-            return float(e.value)
-        if isinstance(e, A.Name) and e.name == "PI":
-            return math.pi
-        if isinstance(e, A.Unary) and e.op in "-+":
-            v = ev(e.operand)
-            return -np.asarray(v) if e.op == "-" else v
-        if isinstance(e, (A.Constructor, A.ArrayLit)):
-            parts = [ev(x) for x in (e.args if isinstance(e, A.Constructor) else e.elements)]
-            return tuple(float(x) for x in parts) if len(parts) > 1 else parts[0]
-        if isinstance(e, A.Call) and len(e.args) == 1:
-            fn = {"radians": math.radians, "degrees": math.degrees, "cos": math.cos,
-                  "sin": math.sin, "sqrt": math.sqrt}.get(e.name)
-            if fn is not None:
-                return fn(ev(e.args[0]))
-        raise ValueError
-    try:
-        return ev(par.default)
-    except (ValueError, TypeError):
-        return None
 
 
 def streams(compiled, uniforms: dict | None = None, ambient: bool = False, base: int = 0,

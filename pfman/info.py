@@ -18,7 +18,6 @@ import numpy as np
 from fixedfloat.costs import cycles_to_us
 from sim import Region, run
 
-from . import codegen
 from .ir import Const
 from .runtime import Shader
 
@@ -26,16 +25,16 @@ from .runtime import Shader
 MEASURE_W, MEASURE_H = 8, 4
 
 
-def _default_text(compiled, p) -> str:
-    if isinstance(p.default, Const):
-        v = p.default.value
-        return repr(v) if isinstance(v, str) else (
-            "(" + ", ".join(f"{float(x):g}" for x in v) + ")" if isinstance(v, tuple)
-            else f"{float(v):g}")
-    d = codegen._ast_default(compiled, compiled.name, p.name)
-    if d is None:
+def _default_text(p) -> str:
+    """A parameter's default (folded by pfman.lower), or "-" when it has none."""
+    if not isinstance(p.default, Const):
         return "-"
-    return "(" + ", ".join(f"{x:g}" for x in d) + ")" if isinstance(d, tuple) else f"{d:g}"
+    v = p.default.value
+    if isinstance(v, str):
+        return repr(v)
+    if isinstance(v, tuple):
+        return "(" + ", ".join(f"{float(x):g}" for x in v) + ")"
+    return f"{float(v):g}"
 
 
 def describe(compiled, uniforms: dict, lights: list, variant: str = "exact") -> dict:
@@ -48,7 +47,7 @@ def describe(compiled, uniforms: dict, lights: list, variant: str = "exact") -> 
         params.append({"name": p.name, "kind": "output" if p.output else "input",
                        "type": str(p.value.type),
                        "detail": "uniform" if p.value.uniform else "varying",
-                       "default": _default_text(compiled, p)})
+                       "default": _default_text(p)})
     region = Region(MEASURE_W, MEASURE_H)
     if shader.kind == "surface":
         n = region.lanes

@@ -49,7 +49,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
-from . import ast
+from . import ast, host
 from .builtins import BUILTINS
 from .checker import CONSTANTS, literal_value
 from .diagnostics import Diagnostic
@@ -179,6 +179,42 @@ class _Lowerer:
             if kind == "global":
                 self.globals[symbol.name] = value
         return value
+
+    def fold_default(self, expr: ast.Expr) -> Const | None:
+        """A parameter default as a `Const`: lowered into a block of its own and
+        evaluated there by the host library (pfman.host.form: what generated code
+        would compute; mathlib calls with the exact variant, as the default is
+        fixed at compile time).  None if it is not constant (it reads another
+        parameter, or needs an op the host cannot compute); the ops never reach
+        the body."""
+        outer, self.block = self.block, Block()
+        try:
+            result = self.expr(expr)
+            ops = self.block.items
+        finally:
+            self.block = outer
+        if isinstance(result, Const):
+            return result
+        computed = {}
+        for op in ops:
+            if not isinstance(op, Op) or op.result is None:
+                return None
+            args = []
+            for a in op.args:
+                if isinstance(a, Const):
+                    args.append(host.value(a.value, a.type))
+                elif id(a) in computed:
+                    args.append(computed[id(a)])
+                else:
+                    return None
+            try:
+                computed[id(op.result)] = host.evaluate(*host.form(op.opcode, op.attrs,
+                                                                   op.result.type, args))
+            except NotImplementedError:
+                return None
+        if id(result) not in computed:
+            return None
+        return Const(host.constant(computed[id(result)]), result.type)
 
     # ----------------------------------------------------------- expressions
     def expr(self, e: ast.Expr):
@@ -685,13 +721,8 @@ def lower_shader(shader: ast.ShaderDef, filename: str = "<input>", source=None) 
     params = []
     for p in shader.params:
         value = lowerer.symbol_value(p.symbol, p.name_span)
-        default = None
-        if p.default is not None:
-            constant = lowerer.expr(p.default) if literal_value(p.default) is None else \
-                Const(literal_value(p.default), ir_type(p.default))
-            default = constant if isinstance(constant, Const) else None
+        default = lowerer.fold_default(p.default) if p.default is not None else None
         params.append(IRParam(p.name, value, default, bool(p.symbol.output)))
-    lowerer.block = Block()       # ops emitted for non-constant defaults are not part of the body
     if _early_return(shader.body):
         go = lowerer.flag("shader.go", _returns_varying(shader.body), shader.body.span)
         lowerer.exits.append(_ExitContext("function", shader, go))

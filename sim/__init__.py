@@ -9,11 +9,13 @@
 Modules: ``sim.memory`` (Region: pixel memory, enable flags, host and
 texture memory), ``sim.isa`` (the instruction set), ``sim.execute`` (run a
 stream, count cycles), ``sim.vector`` (vector builtins and light models as
-Float compositions), ``sim.externals`` (Python callables linked by name).
+Float compositions), ``sim.mathcalls`` (the mathlib functions a stream calls
+by name), ``sim.externals`` (Python callables linked by name).
 """
 
 from . import externals, isa
-from .execute import (LoopLimitError, MathFunctionError, StreamResult, check, register, run)
+from .execute import LoopLimitError, StreamResult, check, register, run
+from .mathcalls import MathFunctionError
 from .externals import ExternalNameError
 from .isa import (BoolLogic, CompareTo, ConeTest, EnableAnd, LightModel, VectorCall)
 from .isa import FixedMathCall, IndexedLoad, IndexedStore

@@ -43,6 +43,7 @@ from .isa import FixedMathCall, IndexedLoad, IndexedStore
 from .isa import (Broadcast, Cast, Compare, EnableElse, EnablePop, EnablePush, ExternalCall,
                   FixedBinary, FixedToFloat, FixedUnary, FloatBinary, FloatCompare, FloatConvert,
                   FloatToFixed, FloatUnary, Instruction, MathCall, Move, TextureLookup, WhileAny)
+from .mathcalls import MathFunctionError, call_math, math_function  # noqa: F401 (re-exported)
 from .memory import EnableStackError, Region
 
 _EXECUTORS: dict[type, Callable[[Instruction, Region], None]] = {}
@@ -461,38 +462,11 @@ def _float_convert(ins: FloatConvert, region: Region) -> None:
 
 # ------------------------------------------------------------------ calls
 
-class MathFunctionError(LookupError):
-    """A ``MathCall`` names a function mathlib does not (yet) provide."""
-
-
-def math_function(name: str):
-    """``mathlib.<name>``, or ``MathFunctionError`` naming what exists."""
-    import mathlib
-    try:
-        fn = getattr(mathlib, name, None)
-    except ImportError:
-        fn = None
-    if fn is not None and not callable(fn):       # a submodule (mathlib.noise.noise)
-        fn = getattr(fn, name, None)
-    if fn is None or not callable(fn):
-        have = sorted(n for n in dir(mathlib) if not n.startswith("_")
-                      and callable(getattr(mathlib, n)))
-        raise MathFunctionError(f"mathlib has no function {name!r} (yet); it provides: "
-                                f"{', '.join(have) or 'nothing'}")
-    return fn
-
-
-def _has_variants(name: str) -> bool:
-    import mathlib
-    return name in getattr(mathlib, "FUNCTIONS", {})
-
-
 @register(MathCall)
 def _math_call(ins: MathCall, region: Region) -> None:
-    fn = math_function(ins.func)
     args = [region.load_float(a, ins.fmt) for a in ins.args]
     with ff.rounding(FLOAT_ROUNDING):
-        out = fn(*args, variant=ins.variant) if _has_variants(ins.func) else fn(*args)
+        out = call_math(ins.func, *args, variant=ins.variant)
     if not isinstance(out, Float) or out.fmt != ins.fmt:
         raise TypeError(f"mathlib.{ins.func} returned {type(out).__name__}"
                         f"{'' if not isinstance(out, Float) else ' of ' + out.fmt.name}; "
@@ -647,8 +621,7 @@ def _indexed_store(ins: IndexedStore, region: Region) -> None:
 
 @register(FixedMathCall)
 def _fixed_math_call(ins: FixedMathCall, region: Region) -> None:
-    fn = math_function(ins.func)
-    out = fn(*[region.load(a, f) for a, f in ins.args])
+    out = call_math(ins.func, *[region.load(a, f) for a, f in ins.args])
     if not isinstance(out, Fixed):
         raise TypeError(f"mathlib.{ins.func} returned {type(out).__name__} for Fixed "
                         f"operands; expected a Fixed")

@@ -37,6 +37,8 @@ from fixedfloat import Float
 from fixedfloat import floating as _fl
 from fixedfloat.where import where
 
+from .mathcalls import call_math
+
 VEC = list  # list[Float]
 
 
@@ -83,8 +85,7 @@ FUNCTIONS = {"dot": dot, "cross": cross, "length": length, "distance": distance,
 
 
 def _pow(x: Float, y: Float, variant: str) -> Float:
-    import mathlib                  # late, like sim.execute: importing sim loads no mathlib
-    return mathlib.pow(x, y, variant=variant)
+    return call_math("pow", x, y, variant=variant)
 
 
 def _zero3(like: Float) -> VEC:

@@ -8,6 +8,8 @@ comments:
                                       line of its last program point
     // expect-phis: NAME ...          the variables that get phis (all regions)
     // expect-budget-error BYTES: FILE:LINE:COL needs N bytes; live A (n), ...
+    // expect-default: NAME V...          parameter NAME's folded default, element by
+                                      element as binary32 (``none``: not constant)
 """
 from __future__ import annotations
 
@@ -22,7 +24,7 @@ CORPUS = sorted((HERE.parent.parent.parent / "pfman" / "corpus").glob("*.pf"))
 
 
 def expectations(text: str) -> dict:
-    out = {"live": [], "phis": None, "budget": None}
+    out = {"live": [], "phis": None, "budget": None, "defaults": {}}
     for line in text.splitlines():
         m = re.match(r"\s*//\s*expect-live:\s*([\w.]+)\s+(\d+)-(\d+)\s*$", line)
         if m:
@@ -34,6 +36,10 @@ def expectations(text: str) -> dict:
         if m:
             out["budget"] = (int(m.group(1)), m.group(2), int(m.group(3)),
                              [p.strip() for p in m.group(4).split(",")])
+        m = re.match(r"\s*//\s*expect-default:\s*(\w+)\s+(.*)$", line)
+        if m:
+            words = m.group(2).split()
+            out["defaults"][m.group(1)] = None if words == ["none"] else [float(w) for w in words]
     return out
 
 

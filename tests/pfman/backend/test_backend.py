@@ -207,6 +207,32 @@ def test_source_errors_are_compile_errors():
     assert "x.pf:1:20: error: undefined name 'y'" in str(info.value)
 
 
+# ---------------------------------------------------------------- parameter defaults
+DEFAULT_CASES = [p for p in CASES if expectations(p.read_text())["defaults"]]
+
+
+@pytest.mark.parametrize("path", DEFAULT_CASES, ids=[p.stem for p in DEFAULT_CASES])
+def test_parameter_defaults_are_folded(path):
+    import numpy as np
+    from pfman.codegen import uniform_values
+    from pfman.ir import Const
+    want = expectations(path.read_text())["defaults"]
+    compiled = pfman.compile_file(str(path))
+    params = {p.name: p for p in compiled.ssa.params}
+    for name, values in want.items():
+        default = params[name].default
+        if values is None:
+            assert default is None, (name, default)
+            with pytest.raises(ValueError, match=f"'{name}' of {compiled.name} has no constant default"):
+                uniform_values(compiled)
+            continue
+        assert isinstance(default, Const), (name, default)
+        got = np.asarray(default.value, dtype=np.float64).reshape(-1)
+        assert np.array_equal(got.astype(np.float32), np.asarray(values, dtype=np.float32)), \
+            (name, got, values)
+        assert np.array_equal(got, got.astype(np.float32))      # binary32 values, exactly
+
+
 # ---------------------------------------------------------------- CLI
 @pytest.mark.parametrize("emit", ["ir", "ssa", "memory"])
 def test_cli_compile_emits(emit, capsys):

@@ -1,10 +1,10 @@
-"""pfman.codegen host arithmetic: binary32 for float, exact floor+wrap for fixed."""
+"""pfman.host arithmetic: binary32 for float, exact floor+wrap for fixed."""
 
 from fractions import Fraction
 
 import numpy as np
 
-from pfman import codegen as h
+from pfman import host as h
 from pfman.types import FLOAT, FixedFormat, Type
 
 F = Type(FLOAT)
