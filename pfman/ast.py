@@ -4,12 +4,15 @@ Contract: the parser builds these; the checker annotates them in place.
 Every node has a `span`.  After checking, every `Expr` has
 
 * `type`     -- a `pfman.types.Type` (fixed-point expressions carry the
-                bottom-up format of seed 6.3.2 as their base),
+                bottom-up format of seed 6.3.2 as their base; past 64 bits its
+                64 most significant, the exact width being `fixed_bottom_up`),
 * `uniform`  -- True if the value is the same at every pixel,
 * `varying_origin` -- for varying expressions, the span of the leaf that made
                 it varying (used for `note:` diagnostics),
-* `fixed_bottom_up`, `fixed_final`, `value_range` -- set by pfman.widths on
-                fixed-point expressions (None elsewhere).
+* `fixed_bottom_up` (a `pfman.widths.FixedInfo`: the bottom-up width and
+                value range, any size), `value_range` (its (lo, hi)) and
+                `fixed_final` (the stored FixedFormat, at most 64 bits, from the
+                top-down pass) -- on fixed-point expressions (None elsewhere).
 
 `Name` and `Declarator` carry the resolved `Symbol`; `Call` carries `callee`
 (a builtin or user/extern function signature).  Fields named `type`,

@@ -41,7 +41,8 @@ from .builtins import BUILTINS, Builtin, Overload
 from .diagnostics import DiagnosticSink, Note
 from .source import Span
 from .types import (BOOL_T, COLOR_T, FLOAT, FLOAT_T, NORMAL_T, POINT_T, RENDERMAN_TYPES,
-                    STRING_T, VECTOR_T, VOID_T, FixedFormat, NamedScalar, Type)
+                    STRING_T, VECTOR_T, VOID_T, FixedFormat, NamedScalar, Type, in_range, max_value,
+                    min_value)
 
 ERROR = NamedScalar("<error>")
 ERROR_T = Type(ERROR)
@@ -681,9 +682,10 @@ class Checker:
     def check_fixed_constants(self, value: ast.Expr, fmt: FixedFormat) -> None:
         constant = literal_value(value)
         if constant is not None:
-            if not fmt.in_range(constant):
+            if not in_range(fmt, constant):
                 self.sink.error(f"constant {format_number(constant)} does not fit {fmt} "
-                                f"(range {format_number(fmt.min_value)} to {format_number(fmt.max_value)})",
+                                f"(range {format_number(min_value(fmt))} to "
+                                f"{format_number(max_value(fmt))})",
                                 value.span)
             return
         if isinstance(value, ast.ArrayLit):
@@ -702,6 +704,7 @@ class Checker:
         expr.uniform = None
         expr.varying_origin = None
         expr.value_range = None
+        expr.fixed_bottom_up = None
         if isinstance(expr, (ast.Name, ast.Index)):
             t = method(expr, ctx, expected, as_target)
         else:
@@ -709,8 +712,8 @@ class Checker:
         expr.type = t
         if expr.uniform is None:
             expr.uniform = True
-        if t is not None and t.is_fixed and expr.value_range is None:
-            expr.value_range = (t.base.min_value, t.base.max_value)
+        if t is not None and t.is_fixed and expr.fixed_bottom_up is None:
+            self.set_width(expr, widths.info_for_format(t.base))
         return t
 
     def set_uniformity(self, expr: ast.Expr, parts: list[ast.Expr], extra_varying: tuple | None = None) -> None:
@@ -822,7 +825,7 @@ class Checker:
         if t.is_fixed:
             operand_info = fixed_info(expr.operand)
             info = widths.neg_info(operand_info) if expr.op == "-" else operand_info
-            expr.value_range = (info.lo, info.hi)
+            self.set_width(expr, info)
             return Type(info.format, t.shape, t.attribute)
         return Type(t.base, t.shape, t.attribute)
 
@@ -881,7 +884,7 @@ class Checker:
         if info is None:
             info = widths.rounded_literal_info(value)
             self.sink.warning(f"constant {lit.span.text} has no exact fixed-point form; it is rounded "
-                              f"to {format_number(info.lo)} ({info.format})", lit.span)
+                              f"to {format_number(info.lo)} ({info.name})", lit.span)
         self.set_fixed(lit, info, ())
         if isinstance(lit, ast.Unary):   # -literal: annotate the inner literal too
             inner_info = widths.info_for_literal(literal_value(lit.operand)) or \
@@ -890,6 +893,12 @@ class Checker:
 
     def set_fixed(self, expr: ast.Expr, info, shape) -> None:
         expr.type = Type(info.format, tuple(shape))
+        self.set_width(expr, info)
+
+    @staticmethod
+    def set_width(expr: ast.Expr, info: widths.FixedInfo) -> None:
+        """Record a fixed-point expression's bottom-up width (and its range)."""
+        expr.fixed_bottom_up = info
         expr.value_range = (info.lo, info.hi)
 
     def arithmetic_type(self, op: str, left_expr: ast.Expr, right_expr: ast.Expr, span: Span,
@@ -913,7 +922,7 @@ class Checker:
         if left.is_fixed and right.is_fixed:
             info = widths.binary_info(op, fixed_info(left_expr), fixed_info(right_expr))
             if expr is not None:
-                expr.value_range = (info.lo, info.hi)
+                self.set_width(expr, info)
             return Type(info.format, shape, attribute)
         return Type(FLOAT, shape, attribute)
 
@@ -937,7 +946,7 @@ class Checker:
                                                                     if not (a.attribute and b.attribute) else None)
         if a.is_fixed and b.is_fixed:
             info = widths.union_info(fixed_info(expr.if_true), fixed_info(expr.if_false))
-            expr.value_range = (info.lo, info.hi)
+            self.set_width(expr, info)
             return Type(info.format, shape, attribute)
         return Type(FLOAT, shape, attribute)
 
@@ -1104,7 +1113,7 @@ class Checker:
             ctx.uses_illuminance = True
         rt = signature.return_type
         if rt.is_fixed and not is_error(rt):
-            expr.value_range = (rt.base.min_value, rt.base.max_value)
+            self.set_width(expr, widths.info_for_format(rt.base))
         return rt
 
     def record_implicit_global(self, ctx: BodyContext, name: str, span: Span, via: str,
@@ -1203,7 +1212,7 @@ class Checker:
                 if not types[i].is_fixed:
                     self.make_fixed_literal(expr.args[i])
             info = widths.builtin_info(builtin.name, [fixed_info(expr.args[i]) for i in generic])
-            expr.value_range = (info.lo, info.hi)
+            self.set_width(expr, info)
             return Type(info.format, shape, attribute)
         return Type(FLOAT, shape, attribute)
 
@@ -1292,8 +1301,10 @@ def literal_value(expr: ast.Expr) -> Fraction | None:
 
 
 def fixed_info(expr: ast.Expr) -> widths.FixedInfo:
-    lo, hi = expr.value_range if expr.value_range else (expr.type.base.min_value, expr.type.base.max_value)
-    return widths.FixedInfo(expr.type.base, lo, hi)
+    """The bottom-up width of a checked fixed-point expression (see set_width)."""
+    if expr.fixed_bottom_up is not None:
+        return expr.fixed_bottom_up
+    return widths.info_for_format(expr.type.base)
 
 
 def format_number(value: Fraction) -> str:

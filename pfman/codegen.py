@@ -70,7 +70,7 @@ from . import host, ir
 from .diagnostics import Diagnostic
 from .host import Source, count
 from .ir import Const, If, Illuminance, Illuminate, Loop, Op
-from .types import BOOL, FLOAT, STRING, FixedFormat as PfFixed
+from .types import BOOL, FLOAT, STRING
 
 F32 = FLOAT32
 BOOL_FMT = ff.FixedFormat(8, 0, False)       # a varying bool: one 0/1 byte
@@ -115,8 +115,8 @@ def elem_fmt(t):
     """The fixedfloat format of one element of IR type ``t``."""
     if t.base == FLOAT:
         return F32
-    if isinstance(t.base, PfFixed):
-        return ff.FixedFormat(t.base.size, t.base.exp, t.base.signed)
+    if isinstance(t.base, ff.FixedFormat):      # pfman's fixed types are fixedfloat's formats
+        return t.base
     if t.base == BOOL:
         return BOOL_FMT
     raise CodegenError(f"no pixel-memory format for {t}")
@@ -127,7 +127,7 @@ def is_float(t) -> bool:
 
 
 def is_fixed(t) -> bool:
-    return isinstance(t.base, PfFixed)
+    return isinstance(t.base, ff.FixedFormat)
 
 
 # ============================================================== generator

@@ -67,7 +67,7 @@ def _grid(x: Fraction, fmt: FixedFormat) -> Fraction:
     scaled = x * Fraction(2) ** fmt.exp
     n = scaled.numerator // scaled.denominator
     span = 1 << fmt.size
-    n = (n - fmt.min_int) % span + fmt.min_int
+    n = (n - fmt.min_raw) % span + fmt.min_raw
     return Fraction(n) / Fraction(2) ** fmt.exp
 
 

@@ -127,7 +127,7 @@ def check_source(text: str, filename: str = "<input>") -> CheckResult:
     if program is not None and not sink.has_errors:
         try:
             check_program(program, sink)
-            trim_program(program)
+            trim_program(program, sink)
         except TooManyErrors:
             pass
     return CheckResult(program, sink.sorted(), source)

@@ -5,7 +5,11 @@ Contract: a `Type` is immutable and hashable.  It has
 * `base`: a `Scalar` -- FLOAT, STRING, VOID, BOOL (result of comparisons and
   logical operators; not a declarable type) or a `FixedFormat`
   fixed<size,exp> (signed or unsigned; exp = number of fractional bits, may
-  be negative or larger than size; value = integer * 2**-exp);
+  be negative or larger than size; value = integer * 2**-exp).  The format
+  class is fixedfloat's, the one the PE computes with (1 to 64 bits);
+  `min_value`, `max_value` and `in_range` give its range as exact Fractions.
+  The bottom-up width of an intermediate result may need more than 64 bits:
+  pfman.widths keeps that as a `FixedInfo`, not as a format;
 * `shape`: () for a scalar, (n,) for an array, (m, n) for an array of colors etc.;
 * `attribute`: None or one of TRANSFORM_ATTRIBUTES (how the value transforms
   between coordinate spaces, seed section 3.1);
@@ -23,10 +27,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
+from fixedfloat.fixed_format import FixedFormat
+
 TRANSFORM_ATTRIBUTES = ("transform_as_point", "transform_as_vector",
                         "transform_as_normal", "transform_as_texture")
-
-MAX_FIXED_SIZE = 64
 
 
 @dataclass(frozen=True)
@@ -43,42 +47,19 @@ VOID = NamedScalar("void")
 BOOL = NamedScalar("bool")
 
 
-@dataclass(frozen=True)
-class FixedFormat:
-    """fixed<size,exp>: an integer of `size` bits scaled by 2**-exp."""
+def min_value(fmt: FixedFormat) -> Fraction:
+    """The smallest value of ``fmt``, exactly."""
+    return Fraction(fmt.min_raw) / Fraction(2) ** fmt.exp
 
-    size: int
-    exp: int
-    signed: bool = True
 
-    @property
-    def min_int(self) -> int:
-        return -(1 << (self.size - 1)) if self.signed else 0
+def max_value(fmt: FixedFormat) -> Fraction:
+    """The largest value of ``fmt``, exactly."""
+    return Fraction(fmt.max_raw) / Fraction(2) ** fmt.exp
 
-    @property
-    def max_int(self) -> int:
-        return (1 << (self.size - 1)) - 1 if self.signed else (1 << self.size) - 1
 
-    @property
-    def min_value(self) -> Fraction:
-        return Fraction(self.min_int) / Fraction(2) ** self.exp
-
-    @property
-    def max_value(self) -> Fraction:
-        return Fraction(self.max_int) / Fraction(2) ** self.exp
-
-    def holds(self, value: Fraction) -> bool:
-        """True if `value` is exactly representable."""
-        scaled = value * Fraction(2) ** self.exp
-        return scaled.denominator == 1 and self.min_int <= scaled <= self.max_int
-
-    def in_range(self, value: Fraction) -> bool:
-        """True if `value` lies within [min_value, max_value] (maybe rounded)."""
-        return self.min_value <= value <= self.max_value
-
-    def __str__(self) -> str:
-        prefix = "" if self.signed else "unsigned "
-        return f"{prefix}fixed<{self.size},{self.exp}>"
+def in_range(fmt: FixedFormat, value: Fraction) -> bool:
+    """True if ``value`` lies within [min_value, max_value] of ``fmt`` (maybe rounded)."""
+    return min_value(fmt) <= value <= max_value(fmt)
 
 
 Scalar = NamedScalar | FixedFormat
@@ -168,41 +149,3 @@ VECTOR_T = Type(FLOAT, (3,), "transform_as_vector", spelled="vector")
 NORMAL_T = Type(FLOAT, (3,), "transform_as_normal", spelled="normal")
 
 RENDERMAN_TYPES = {"color": COLOR_T, "point": POINT_T, "vector": VECTOR_T, "normal": NORMAL_T}
-
-
-def smallest_format_for_range(lo: Fraction, hi: Fraction, exp: int) -> FixedFormat:
-    """Smallest fixed<size,exp> holding every multiple of 2**-exp in [lo, hi].
-
-    Unsigned when lo >= 0.  lo/hi are first rounded outward to the grid.
-    """
-    scale = Fraction(2) ** exp
-    lo_int = _floor(lo * scale)
-    hi_int = _ceil(hi * scale)
-    if lo_int >= 0:
-        size = max(1, hi_int.bit_length())
-        return FixedFormat(size, exp, signed=False)
-    size = 1
-    while -(1 << (size - 1)) > lo_int or (1 << (size - 1)) - 1 < hi_int:
-        size += 1
-    return FixedFormat(size, exp, signed=True)
-
-
-def smallest_format_for_value(value: Fraction) -> FixedFormat | None:
-    """Smallest format holding `value` exactly, with exp >= 0 (integers get exp 0).
-
-    None if the value needs more than 64 fractional bits (e.g. 0.1).
-    """
-    exp = 0
-    while (value * Fraction(2) ** exp).denominator != 1:
-        exp += 1
-        if exp > MAX_FIXED_SIZE:
-            return None
-    return smallest_format_for_range(value, value, exp)
-
-
-def _floor(x: Fraction) -> int:
-    return x.numerator // x.denominator
-
-
-def _ceil(x: Fraction) -> int:
-    return -((-x.numerator) // x.denominator)

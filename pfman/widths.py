@@ -2,9 +2,12 @@
 
 Contract: all rules for the sizes of fixed-point intermediate results live here.
 
-A `FixedInfo` is a format fixed<size,exp> plus the exact value range [lo, hi]
+A `FixedInfo` is a width fixed<size,exp> plus the exact value range [lo, hi]
 (Fractions) that the expression can take.  Ranges, not just formats, are
-propagated, so (a+b)+c with 14-bit a, b, c needs 16 bits, not 17.
+propagated, so (a+b)+c with 14-bit a, b, c needs 16 bits, not 17.  The checker
+leaves it on each fixed-point expression as ``fixed_bottom_up``; a bottom-up
+width may exceed 64 bits (keeping all precision), a stored ``fixed_final``
+format may not (an error names the expression).
 
 BOTTOM-UP pass (run by the checker while it types each expression; keeps all
 available precision):
@@ -57,17 +60,46 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from . import ast
-from .types import FixedFormat, smallest_format_for_range, smallest_format_for_value
+from .types import FixedFormat, max_value, min_value
+
+#: The most bits a fixed-point value may have where it is stored (fixedfloat's
+#: FixedFormat: the PE's words); bottom-up widths may exceed it.
+MAX_STORED_BITS = 64
+#: Literals are searched for an exact binary form up to this many fractional bits.
+MAX_LITERAL_EXP = 64
 
 
 @dataclass(frozen=True)
 class FixedInfo:
-    format: FixedFormat
+    """The bottom-up width of a fixed-point expression: ``size`` bits (signed or
+    not) at exponent ``exp``, and the exact range [lo, hi] its value can take.
+    Not a storage format: ``size`` may exceed 64 (an intermediate result that
+    keeps all available precision); ``format`` is the FixedFormat of a width
+    that fits, and the top-down pass (``trim_program``) gives every expression
+    a stored ``fixed_final`` of at most 64 bits."""
+
+    size: int
+    exp: int
+    signed: bool
     lo: Fraction
     hi: Fraction
 
+    @property
+    def name(self) -> str:
+        """``fixed<size,exp>`` as the language spells it (any size)."""
+        return f"{'' if self.signed else 'unsigned '}fixed<{self.size},{self.exp}>"
+
+    @property
+    def format(self) -> FixedFormat:
+        """The FixedFormat of this width; beyond 64 bits, its 64 most significant
+        (the exponent lowered by the excess: fixedfloat's 64-bit cap) -- what an
+        expression's `type` shows for such an intermediate; the top-down pass
+        works from the exact width."""
+        excess = max(0, self.size - MAX_STORED_BITS)
+        return FixedFormat(self.size - excess, self.exp - excess, self.signed)
+
     def __str__(self) -> str:
-        return f"{self.format} [{_show(self.lo)}, {_show(self.hi)}]"
+        return f"{self.name} [{_show(self.lo)}, {_show(self.hi)}]"
 
 
 def _show(x: Fraction) -> str:
@@ -80,16 +112,37 @@ def _show(x: Fraction) -> str:
     return f"{x.numerator}/{x.denominator}"
 
 
+def _floor(x: Fraction) -> Fraction:
+    return Fraction(x.numerator // x.denominator)
+
+
+def _make(lo: Fraction, hi: Fraction, exp: int) -> FixedInfo:
+    """The smallest width at ``exp`` holding every multiple of 2**-exp in [lo, hi]
+    (rounded outward to the grid); unsigned when lo >= 0."""
+    scale = Fraction(2) ** exp
+    lo_int, hi_int = int(_floor(lo * scale)), -int(_floor(-hi * scale))
+    if lo_int >= 0:
+        return FixedInfo(max(1, hi_int.bit_length()), exp, False, lo, hi)
+    size = 1
+    while -(1 << (size - 1)) > lo_int or (1 << (size - 1)) - 1 < hi_int:
+        size += 1
+    return FixedInfo(size, exp, True, lo, hi)
+
+
 def info_for_format(fmt: FixedFormat) -> FixedInfo:
-    return FixedInfo(fmt, fmt.min_value, fmt.max_value)
+    """A declared format's width: its full range."""
+    return FixedInfo(fmt.size, fmt.exp, fmt.signed, min_value(fmt), max_value(fmt))
 
 
 def info_for_literal(value: Fraction) -> FixedInfo | None:
-    """Smallest exact format for a literal; None if it has no exact binary form."""
-    fmt = smallest_format_for_value(value)
-    if fmt is None:
-        return None
-    return FixedInfo(fmt, value, value)
+    """Smallest exact width for a literal, exp >= 0 (integers get exp 0); None if
+    it has no exact binary form within MAX_LITERAL_EXP fractional bits (0.1)."""
+    exp = 0
+    while (value * Fraction(2) ** exp).denominator != 1:
+        exp += 1
+        if exp > MAX_LITERAL_EXP:
+            return None
+    return _make(value, value, exp)
 
 
 def rounded_literal_info(value: Fraction, significant_bits: int = 32) -> FixedInfo:
@@ -103,51 +156,47 @@ def rounded_literal_info(value: Fraction, significant_bits: int = 32) -> FixedIn
         exp += 1
     scaled = round(value * Fraction(2) ** exp)
     rounded = Fraction(scaled) / Fraction(2) ** exp
-    return FixedInfo(smallest_format_for_range(rounded, rounded, exp), rounded, rounded)
-
-
-def _make(lo: Fraction, hi: Fraction, exp: int) -> FixedInfo:
-    return FixedInfo(smallest_format_for_range(lo, hi, exp), lo, hi)
+    return _make(rounded, rounded, exp)
 
 
 def add_info(a: FixedInfo, b: FixedInfo) -> FixedInfo:
-    return _make(a.lo + b.lo, a.hi + b.hi, max(a.format.exp, b.format.exp))
+    return _make(a.lo + b.lo, a.hi + b.hi, max(a.exp, b.exp))
 
 
 def sub_info(a: FixedInfo, b: FixedInfo) -> FixedInfo:
-    return _make(a.lo - b.hi, a.hi - b.lo, max(a.format.exp, b.format.exp))
+    return _make(a.lo - b.hi, a.hi - b.lo, max(a.exp, b.exp))
 
 
 def mul_info(a: FixedInfo, b: FixedInfo) -> FixedInfo:
     corners = [a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi]
-    return _make(min(corners), max(corners), a.format.exp + b.format.exp)
+    return _make(min(corners), max(corners), a.exp + b.exp)
 
 
 def neg_info(a: FixedInfo) -> FixedInfo:
-    return _make(-a.hi, -a.lo, a.format.exp)
+    return _make(-a.hi, -a.lo, a.exp)
 
 
 def div_info(a: FixedInfo, b: FixedInfo) -> FixedInfo:
-    exp = a.format.exp - b.format.exp + b.format.size
-    size = a.format.size + b.format.size + (1 if b.format.signed and not a.format.signed else 0)
+    exp = a.exp - b.exp + b.size
+    size = a.size + b.size + (1 if b.signed and not a.signed else 0)
     max_a = max(abs(a.lo), abs(a.hi))
     if b.lo > 0 or b.hi < 0:
         min_b = min(abs(b.lo), abs(b.hi))
     else:
-        min_b = Fraction(1) / Fraction(2) ** b.format.exp
+        min_b = Fraction(1) / Fraction(2) ** b.exp
     bound = max_a / min_b if min_b else max_a
     if a.lo >= 0 and b.lo >= 0:
         lo, hi = Fraction(0), bound
     else:
         lo, hi = -bound, bound
     info = _make(lo, hi, exp)
-    if info.format.size > size:   # never bigger than the stated rule
-        info = FixedInfo(FixedFormat(size, exp, info.format.signed), lo, hi)
+    if info.size > size:   # never bigger than the stated rule
+        info = FixedInfo(size, exp, info.signed, lo, hi)
     return info
 
 
 def mod_info(a: FixedInfo, b: FixedInfo) -> FixedInfo:
-    exp = max(a.format.exp, b.format.exp)
+    exp = max(a.exp, b.exp)
     step = Fraction(1) / Fraction(2) ** exp
     if b.lo >= 0:   # (a zero divisor is undefined; only positive ones matter)
         return _make(Fraction(0), max(Fraction(0), b.hi - step), exp)
@@ -158,15 +207,11 @@ def mod_info(a: FixedInfo, b: FixedInfo) -> FixedInfo:
 
 
 def union_info(a: FixedInfo, b: FixedInfo) -> FixedInfo:
-    return _make(min(a.lo, b.lo), max(a.hi, b.hi), max(a.format.exp, b.format.exp))
+    return _make(min(a.lo, b.lo), max(a.hi, b.hi), max(a.exp, b.exp))
 
 
 def binary_info(op: str, a: FixedInfo, b: FixedInfo) -> FixedInfo:
     return {"+": add_info, "-": sub_info, "*": mul_info, "/": div_info, "%": mod_info}[op](a, b)
-
-
-def _floor(x: Fraction) -> Fraction:
-    return Fraction(x.numerator // x.denominator)
 
 
 def builtin_info(name: str, args: list[FixedInfo]) -> FixedInfo:
@@ -175,15 +220,15 @@ def builtin_info(name: str, args: list[FixedInfo]) -> FixedInfo:
     if name == "abs":
         if a.lo >= 0:
             return a
-        return _make(Fraction(0) if a.hi >= 0 else -a.hi, max(-a.lo, a.hi), a.format.exp)
+        return _make(Fraction(0) if a.hi >= 0 else -a.hi, max(-a.lo, a.hi), a.exp)
     if name == "sign":
         return _make(Fraction(-1) if a.lo < 0 else Fraction(0), Fraction(1) if a.hi > 0 else Fraction(0), 0)
     if name in ("floor", "ceil"):
         lo, hi = (_floor(a.lo), _floor(a.hi)) if name == "floor" else (-_floor(-a.lo), -_floor(-a.hi))
-        return _make(lo, hi, min(a.format.exp, 0) if a.format.exp < 0 else 0)
+        return _make(lo, hi, min(a.exp, 0) if a.exp < 0 else 0)
     if name == "mod":
         return mod_info(a, args[1])
-    exp = max(x.format.exp for x in args)
+    exp = max(x.exp for x in args)
     if name == "min":
         return _make(min(x.lo for x in args), min(x.hi for x in args), exp)
     if name == "max":
@@ -198,11 +243,12 @@ def builtin_info(name: str, args: list[FixedInfo]) -> FixedInfo:
 
 # ----------------------------------------------------------------------------
 # top-down pass
-def trimmed_format(info_format: FixedFormat, limit: int | None) -> FixedFormat:
+def trimmed_width(info: FixedInfo, limit: int | None) -> FixedInfo:
+    """``info`` with its high bits trimmed to the limit H (see module doc)."""
     if limit is None:
-        return info_format
-    size = min(info_format.size, max(1, limit + info_format.exp))
-    return FixedFormat(size, info_format.exp, info_format.signed)
+        return info
+    size = min(info.size, max(1, limit + info.exp))
+    return FixedInfo(size, info.exp, info.signed, info.lo, info.hi)
 
 
 def store_limit(target_type) -> int | None:
@@ -212,11 +258,13 @@ def store_limit(target_type) -> int | None:
     return None
 
 
-def trim_program(program: ast.Program) -> None:
-    """Set `fixed_final` on every fixed-point expression (see module docstring)."""
+def trim_program(program: ast.Program, sink) -> None:
+    """Set `fixed_final` on every fixed-point expression (see module docstring);
+    an expression whose trimmed width still needs more than 64 bits is an
+    error on ``sink`` (one per expression tree, at its outermost such node)."""
     for item in program.items:
         for expr, limit in _statement_roots(item):
-            _trim(expr, limit)
+            _trim(expr, limit, sink)
 
 
 def _statement_roots(node):
@@ -281,18 +329,25 @@ def _statement_roots_in(stmt, return_type):
         yield from _statement_roots_in(stmt.body, return_type)
 
 
-def _trim(expr: ast.Expr, limit: int | None) -> None:
+def _trim(expr: ast.Expr, limit: int | None, sink) -> None:
     """Iterative walk (expression trees can be a few hundred levels deep)."""
-    stack = [(expr, limit)]
+    stack = [(expr, limit, False)]
     while stack:
-        node, limit = stack.pop()
+        node, limit, reported = stack.pop()
         if node is None:
             continue
         node_type = node.type
         is_fixed = node_type is not None and node_type.is_fixed
         if is_fixed:
-            node.fixed_bottom_up = node_type.base
-            node.fixed_final = trimmed_format(node_type.base, limit)
+            if node.fixed_bottom_up is None:
+                node.fixed_bottom_up = info_for_format(node_type.base)
+            final = trimmed_width(node.fixed_bottom_up, limit)
+            if final.size > MAX_STORED_BITS and not reported:
+                sink.error(f"this fixed-point value needs {final.name} ({final.size} bits); "
+                           f"fixed point holds at most {MAX_STORED_BITS} bits: store it in a "
+                           f"narrower fixed variable or convert an operand to float", node.span)
+                reported = True
+            node.fixed_final = final.format
         else:
             limit = None
         child_limits: list[tuple[ast.Expr, int | None]] = []
@@ -323,12 +378,12 @@ def _trim(expr: ast.Expr, limit: int | None) -> None:
             child_limits = [(node.operand, None)]
         elif isinstance(node, ast.ArrayLit):
             child_limits = [(element, limit if is_fixed else None) for element in node.elements]
-        stack.extend(reversed(child_limits))
+        stack.extend((child, child_limit, reported) for child, child_limit in reversed(child_limits))
 
 
 def _exp_of(expr: ast.Expr) -> int | None:
     if expr.type is not None and expr.type.is_fixed:
-        return expr.type.base.exp
+        return (expr.fixed_bottom_up or info_for_format(expr.type.base)).exp
     return None
 
 
@@ -352,8 +407,8 @@ def dump_widths(program: ast.Program) -> str:
                     if len(text) > 60:
                         text = text[:57] + "..."
                     rows.append((node.span.start, -node.span.end,
-                                 f"{node.span.describe()}  {text}  bottom-up {node.fixed_bottom_up}"
-                                 f"{range_text}  final {node.fixed_final}"))
+                                 f"{node.span.describe()}  {text}  bottom-up "
+                                 f"{node.fixed_bottom_up.name}{range_text}  final {node.fixed_final}"))
                 stack.extend(_children(node))
     rows.sort(key=lambda row: (row[0], row[1]))
     return "\n".join(row[2] for row in rows)

@@ -79,6 +79,24 @@ def test_types_and_uniformity_on_nodes():
     assert product.type.base == FixedFormat(16, 8, True) and product.uniform
 
 
+def test_fixed_types_are_fixedfloat_formats_and_wide_intermediates_are_widths():
+    """One format class: the checker's fixed types are the formats the PE computes
+    with.  A bottom-up width may exceed 64 bits (a FixedInfo, not a format) while
+    what is stored fits: 2*zr*zi of two fixed<32,29> is 65 bits, stored in 61."""
+    import fixedfloat
+    assert FixedFormat is fixedfloat.FixedFormat
+    result = pfman.check_source("""surface m(fixed<32,29> zr = 1; fixed<32,29> zi = 1)
+    {
+        fixed<32,29> w = 2 * zr * zi;
+        Ci = w;
+    }""", "m.pf")
+    assert result.ok, result.render()
+    product = result.program.shaders[0].body.statements[0].declarators[0].init
+    assert (product.fixed_bottom_up.size, product.fixed_bottom_up.exp) == (65, 58)
+    assert product.fixed_final == fixedfloat.FixedFormat(61, 58)
+    assert isinstance(product.type.base, fixedfloat.FixedFormat)
+
+
 def test_attributes_flow_through_expressions():
     result = pfman.check_source("""surface a()
     {
