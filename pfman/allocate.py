@@ -42,7 +42,7 @@ from __future__ import annotations
 import bisect
 from dataclasses import dataclass, field
 
-from .ir import IRShader, Value
+from .ir import IRShader
 from .liveness import Lifetimes, analyze
 from .lower import CompileError
 

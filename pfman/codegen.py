@@ -345,7 +345,7 @@ class _Gen:
         L = self.light_L()
         if L is None:
             raise CodegenError("a light needs an address for L: pass l_addr to the code "
-                               f"generator", span=r.span)
+                               "generator", span=r.span)
         if r.solar:                          # L = axis (the direction the light travels)
             if args:
                 self._put(L, args[0])

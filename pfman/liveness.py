@@ -40,7 +40,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from .source import Span
-from .ir import Block, If, IRShader, Loop, Op, Value, sub_blocks
+from .ir import Block, If, IRShader, Loop, Op, Value
 from .scratch import op_scratch_bytes
 
 

@@ -21,7 +21,7 @@ errors.  The IR is *not* yet SSA: a source variable is one `Value` (kind
 * Shading models (ambient, diffuse, specular, phong) become an accumulator
   set to 0 plus an `Illuminance` region (``implicit``) whose body adds one
   light's contribution (``call`` with callee_kind "light").  `fuse_light_loops`
-  then merges top-level light loops into the first one when their inputs are
+  (pfman.fuse_lights) then merges top-level light loops into the first one when their inputs are
   already computed there, so a shader has one illum stream where possible.
 * Calls of user functions are inlined (`_Lowerer.inline`): parameters and
   locals become fresh variables ``function.name``; output parameters are
@@ -50,12 +50,12 @@ from __future__ import annotations
 from fractions import Fraction
 
 from . import ast, host
-from .builtins import BUILTINS
-from .checker import CONSTANTS, literal_value
 from .diagnostics import Diagnostic
-from .source import Span
-from .ir import (Block, Const, If, Illuminance, Illuminate, IRParam, IRShader, Loop, Op, Value,
-                 sub_blocks, walk_ops)
+from .exits import (CompilerSymbol, ExitContext, early_return, escaping_exits, loop_exits,
+                    returns_varying, span_of)
+from .fuse_lights import fuse_light_loops
+from .ir import Block, Const, If, Illuminance, Illuminate, IRParam, IRShader, Loop, Op, Value
+from .symbols import CONSTANTS, SURFACE_GLOBALS, literal_value
 from .types import BOOL_T, COLOR_T, FLOAT, FLOAT_T, STRING_T, FixedFormat, Type
 
 #: Builtins evaluated by mathlib on the array (seed 6.1.4); their scratch
@@ -103,7 +103,7 @@ class _Lowerer:
         self.frames: list = []          # inlined calls: (function, name prefix, value keys)
         self.inline_counts: dict = {}
         self.shader_locals: set = set()  # id(symbol) of the shader's own locals
-        self.exits: list = []           # _ExitContext stack (loops, inlined functions, the shader)
+        self.exits: list = []           # ExitContext stack (loops, inlined functions, the shader)
         self.force_uniform = 0          # > 0 while inlining a uniform call: every value uniform
         self.flag_names: set = set()    # loop names given to exit flags so far
 
@@ -389,7 +389,6 @@ class _Lowerer:
     def global_value(self, name, span) -> Value:
         value = self.values.get(("global", name))
         if value is None:
-            from .checker import SURFACE_GLOBALS
             std = SURFACE_GLOBALS[name]
             value = Value(std.type, std.uniform, "global", name, None, span)
             self.values[("global", name)] = value
@@ -421,13 +420,13 @@ class _Lowerer:
             if isinstance(inner, (ast.Break, ast.Continue, ast.Return)):
                 return
             rest = stmts[k + 1:]
-            if rest and self.exits and _escaping_exits(inner):
+            if rest and self.exits and escaping_exits(inner):
                 guard = self.exits[-1].guard
                 then = Block()
                 outer, self.block = self.block, then
                 self.statements(rest)
                 self.block = outer
-                self.block.append(If(guard, then, Block(), not guard.uniform, span=_span_of(rest)))
+                self.block.append(If(guard, then, Block(), not guard.uniform, span=span_of(rest)))
                 return
 
     def stmt_ExprStmt(self, s):
@@ -515,7 +514,7 @@ class _Lowerer:
             statements = list(node.body.statements)
             final = statements.pop() if statements and isinstance(statements[-1], ast.Return) else None
             result = None
-            if not any(_escaping_exits(st) for st in statements):
+            if not any(escaping_exits(st) for st in statements):
                 for statement in statements:
                     self.stmt(statement)
                 if final is not None and final.value is not None:
@@ -541,10 +540,10 @@ class _Lowerer:
         if not e.type.is_void:
             rtype = ir_type(e)
             result = Value(rtype, bool(e.uniform) or self.force_uniform > 0, "var",
-                           f"{prefix}.result", _Symbol(f"{prefix}.result"), e.span)
+                           f"{prefix}.result", CompilerSymbol(f"{prefix}.result"), e.span)
             self.emit("declare", None, result.uniform, [result], e.span)
-        varying = _returns_varying(node.body) and not self.force_uniform
-        ctx = _ExitContext("function", node, self.flag(f"{prefix}.go", varying, e.span), result=result,
+        varying = returns_varying(node.body) and not self.force_uniform
+        ctx = ExitContext("function", node, self.flag(f"{prefix}.go", varying, e.span), result=result,
                            light_depth=getattr(self, "light_depth", 0))
         self.exits.append(ctx)
         try:
@@ -555,7 +554,7 @@ class _Lowerer:
 
     def flag(self, name, varying, span, initial=True) -> Value:
         """A fresh exit flag (a BOOL variable), set to `initial` here."""
-        var = Value(BOOL_T, not varying, "var", name, _Symbol(name), span)
+        var = Value(BOOL_T, not varying, "var", name, CompilerSymbol(name), span)
         self.assign(var, Const(Fraction(int(initial)), BOOL_T), span)
         return var
 
@@ -644,14 +643,14 @@ class _Lowerer:
         loop, ANDed into the condition and guards the step; ``go`` (a continue
         targets it) is set at the start of the body."""
         varying = bool(s.varying_control) and not self.force_uniform
-        leaves, continues = _loop_exits(body_stmt)
+        leaves, continues = loop_exits(body_stmt)
         name = f"loop@{s.span.line}" if s.span is not None else "loop"
         if self.frames:
             name = f"{self.frames[-1][1]}.{name}"
         if name in self.flag_names and s.span is not None:     # two loops on one line
             name = f"{name}:{s.span.col}"
         self.flag_names.add(name)
-        ctx = _ExitContext("loop", s)
+        ctx = ExitContext("loop", s)
         if leaves:
             ctx.running = self.flag(f"{name}.running", varying, s.span)
         outer, self.block = self.block, Block()
@@ -723,9 +722,9 @@ def lower_shader(shader: ast.ShaderDef, filename: str = "<input>", source=None) 
         value = lowerer.symbol_value(p.symbol, p.name_span)
         default = lowerer.fold_default(p.default) if p.default is not None else None
         params.append(IRParam(p.name, value, default, bool(p.symbol.output)))
-    if _early_return(shader.body):
-        go = lowerer.flag("shader.go", _returns_varying(shader.body), shader.body.span)
-        lowerer.exits.append(_ExitContext("function", shader, go))
+    if early_return(shader.body):
+        go = lowerer.flag("shader.go", returns_varying(shader.body), shader.body.span)
+        lowerer.exits.append(ExitContext("function", shader, go))
     lowerer.stmt_Block(shader.body)
     body = lowerer.block
     fuse_light_loops(body)
@@ -738,187 +737,3 @@ def lower_program(result) -> list:
         raise CompileError("the shader has errors; run `pfman check` first")
     name = result.source.name if result.source is not None else "<input>"
     return [lower_shader(s, name, result.source) for s in result.program.shaders]
-
-
-# ---------------------------------------------------------------------------
-def _defined(items) -> set:
-    out = set()
-    for item in items:
-        if isinstance(item, Op):
-            if item.result is not None:
-                out.add(id(item.result))
-        else:
-            for sub in sub_blocks(item):
-                out |= _defined(sub.items)
-    return out
-
-
-def _external_reads(region) -> list:
-    inside = _defined([region])
-    reads = [a for a in region.args if isinstance(a, Value)]
-    for op in walk_ops(Block([region])):
-        reads += [a for a in op.args if isinstance(a, Value) and id(a) not in inside]
-    return reads
-
-
-def fuse_light_loops(body: Block) -> None:
-    """Merge each later top-level implicit light loop R into the first top-level
-    light loop F, when F is itself implicit (implicit loops run over all lights;
-    each light call applies its own model's cone test).  The top-level ops
-    between F and R that R needs (its arguments' conversions, broadcasts...)
-    move before F with R's accumulator zeroing, provided what they read is
-    computed before F; otherwise R stays a separate light loop.  Program
-    meaning is unchanged: the moved ops are pure and read the same values."""
-    items = body.items
-    first = next((i for i, it in enumerate(items) if isinstance(it, Illuminance)), None)
-    if first is None or not items[first].implicit or items[first].args:
-        return
-    i = first + 1
-    while i < len(items):
-        region = items[i]
-        if isinstance(region, Illuminance) and region.implicit \
-                and getattr(region, "init", None) is not None and items[i - 1] is region.init:
-            moved = _movable(items, first, i - 1, _external_reads(region), region.init.result)
-            if moved is not None:
-                target = items[first]
-                lifted = [items[k] for k in moved] + [region.init]
-                for k in sorted(moved + [i - 1, i], reverse=True):
-                    items.pop(k)
-                items[first:first] = lifted
-                first += len(lifted)
-                target.body.items.extend(region.body.items)
-                target.implicit = tuple(target.implicit) + tuple(region.implicit)
-                i = first + 1
-                continue
-        i += 1
-
-
-def _movable(items, first, stop, reads, own):
-    """Indexes (ascending) of the top-level ops in items[first+1:stop] that must
-    move before items[first] so that every value in `reads` is computed there;
-    None if some needed value is defined inside a region or by a non-movable op."""
-    region_defs = _defined([items[first]])
-    for item in items[first + 1:stop]:
-        if not isinstance(item, Op):
-            region_defs |= _defined([item])
-    producer = {}
-    for k in range(first + 1, stop):
-        item = items[k]
-        if isinstance(item, Op) and item.result is not None:
-            producer.setdefault(id(item.result), []).append(k)
-    needed: set = set()
-    work = [r for r in reads if r is not own]
-    while work:
-        value = work.pop()
-        if id(value) in region_defs:
-            return None
-        ks = producer.get(id(value))
-        if not ks:
-            continue
-        if len(ks) > 1 or value.kind != "temp":
-            return None
-        k = ks[0]
-        if k in needed:
-            continue
-        needed.add(k)
-        work += [a for a in items[k].args if isinstance(a, Value)]
-    return sorted(needed)
-
-
-# ---------------------------------------------------------------------------
-# early exits (break / continue / return): see `_Lowerer.statements`
-class _Symbol:
-    """The identity of a compiler-made variable (an exit flag, a function result)."""
-
-    kind = "local"
-
-    def __init__(self, name: str):
-        self.name = name
-
-    def __repr__(self) -> str:
-        return f"<compiler variable {self.name}>"
-
-
-class _ExitContext:
-    """A loop, an inlined function or the shader, seen from its exits.
-    ``running``: false once a PE has left the loop (loops only); ``go``: false
-    once a PE has left the current iteration (loop) or returned (function);
-    ``guard``: the flag that the statements after a possible exit test."""
-
-    def __init__(self, kind, node, go=None, running=None, result=None, light_depth=0):
-        self.kind, self.node = kind, node
-        self.go, self.running, self.result = go, running, result
-        self.light_depth = light_depth
-
-    @property
-    def guard(self) -> Value:
-        return self.go if self.go is not None else self.running
-
-
-def _child_statements(stmt) -> list:
-    """(child statement, loops entered) for the statements directly inside `stmt`."""
-    if isinstance(stmt, ast.Block):
-        return [(x, 0) for x in stmt.statements]
-    if isinstance(stmt, ast.If):
-        return [(x, 0) for x in (stmt.then_branch, stmt.else_branch) if x is not None]
-    if isinstance(stmt, (ast.While, ast.For)):
-        return [(stmt.body, 1)] if stmt.body is not None else []
-    body = getattr(stmt, "body", None)
-    return [(body, 0)] if isinstance(body, ast.Stmt) else []
-
-
-def _escaping_exits(stmt, depth: int = 0) -> list:
-    """[(exit statement, levels left beyond `stmt`)] for every break/continue
-    inside `stmt` that leaves it (levels > the loops entered inside `stmt`), and
-    every return (levels None: it leaves up to its function)."""
-    if isinstance(stmt, ast.Return):
-        return [(stmt, None)]
-    if isinstance(stmt, (ast.Break, ast.Continue)):
-        return [(stmt, stmt.levels - depth)] if stmt.levels > depth else []
-    out = []
-    for child, loops in _child_statements(stmt):
-        out += _escaping_exits(child, depth + loops)
-    return out
-
-
-def _loop_exits(body) -> tuple:
-    """(leaves, continues) for a loop body: does some exit leave the loop
-    (break, continue n > 1, return), does some continue target it."""
-    leaves = continues = False
-    for node, levels in (_escaping_exits(body) if body is not None else []):
-        if isinstance(node, ast.Continue) and levels == 1:
-            continues = True
-        else:
-            leaves = True
-    return leaves, continues
-
-
-def _returns_varying(stmt, under: bool = False) -> bool:
-    """True if a return inside `stmt` runs under varying control (inside a
-    varying if or loop, or after an earlier such return)."""
-    if isinstance(stmt, ast.Return):
-        return under
-    if isinstance(stmt, ast.Block):
-        for inner in stmt.statements:
-            if _returns_varying(inner, under):
-                return True
-        return False
-    inner_under = under or bool(getattr(stmt, "varying_control", False)) \
-        or isinstance(stmt, (ast.Illuminance, ast.Illuminate, ast.Solar))
-    return any(_returns_varying(child, inner_under) for child, _ in _child_statements(stmt))
-
-
-def _early_return(body: ast.Block) -> bool:
-    """Does the shader body return anywhere but as its last statement?"""
-    statements = list(body.statements)
-    if statements and isinstance(statements[-1], ast.Return):
-        statements.pop()
-    return any(isinstance(node, ast.Return) for st in statements for node, _ in _escaping_exits(st))
-
-
-def _span_of(stmts):
-    """The source span from the first to the last of `stmts`."""
-    first, last = stmts[0].span, stmts[-1].span
-    if first is None or last is None:
-        return first or last
-    return Span(first.source, first.start, max(first.end, last.end))

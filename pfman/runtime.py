@@ -39,15 +39,19 @@ Contract
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 import fixedfloat as ff
 from fixedfloat import Fixed, Float
 from fixedfloat.costs import CLOCK_HZ, cycles_to_us
+from sim import Region, isa, run as sim_run
 
 from . import codegen
-from .ir import Block, Const, Illuminate, walk_ops
+from .ir import Block, Const, Illuminate, sub_blocks, walk_ops
+from .pipeline import compile_file
+from .symbols import LIGHT_GLOBALS, SURFACE_GLOBALS
 
 PS_BYTES = 12          # the surface position handed to the lights (3 x binary32)
 
@@ -69,7 +73,6 @@ def is_ambient_light(shader) -> bool:
             if isinstance(item, Illuminate):
                 return True
             if not hasattr(item, "opcode"):
-                from .ir import sub_blocks
                 if any(has(b) for b in sub_blocks(item)):
                     return True
         return False
@@ -136,7 +139,6 @@ class Shader:
         """``sim.run`` of one of this shader's cached streams; the stream is
         checked (``sim.execute.check``) once per region size, host and
         texture names while it stays cached."""
-        from sim import run as sim_run
         sig = (id(part), region.memory_bytes, region.lanes, tuple(sorted(region.host)),
                tuple(sorted(region.textures)))
         if sig in self._checked:
@@ -182,7 +184,6 @@ class Shader:
                 else:
                     continue              # an output, or L/Cl: written by the streams
             store_value(region, at, v.type, data)
-        from .checker import LIGHT_GLOBALS, SURFACE_GLOBALS
         for name in list(inputs):        # standard globals this shader does not read
             if name in SURFACE_GLOBALS or name in LIGHT_GLOBALS:
                 inputs.pop(name)
@@ -211,7 +212,6 @@ class Shader:
         """Shade ``region`` (see module doc)."""
         if self.kind != "surface":
             raise TypeError(f"run() shades with a surface; {self.name} is a {self.kind}")
-        from sim import isa, run as sim_run
         if engine is not None:
             with ff.engine(engine):
                 return self.run(region, uniforms, lights, inputs)
@@ -360,8 +360,6 @@ def _light(item) -> tuple:
     lt, u = item
     if isinstance(lt, str):
         if lt not in _CORPUS_LIGHTS:
-            from pathlib import Path
-            from .pipeline import compile_file
             path = Path(__file__).resolve().parent / "corpus" / f"{lt}.pf"
             if not path.exists():
                 raise FileNotFoundError(f"no corpus light {lt!r} (looked for {path})")
@@ -382,7 +380,6 @@ def region_cost(compiled, uniforms=None, lights=STANDARD_LIGHTS, variant: str = 
     size (128x64 included) -- except that a varying loop runs until no PE is
     enabled, which depends on the pixels: ``inputs`` (default
     ``sample_inputs(width, height)``) fixes them.  ``us`` at ``CLOCK_HZ``."""
-    from sim import Region, run as sim_run
     shader = compiled if isinstance(compiled, Shader) else Shader(compiled, variant)
     region = Region(width, height)
     inputs = sample_inputs(width, height) if inputs is None else inputs

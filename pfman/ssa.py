@@ -34,8 +34,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
-from .ir import (UNDEF, Block, Const, If, Illuminance, Illuminate, IRShader, Loop, Op, Value,
-                 sub_blocks, walk_ops)
+from .ir import UNDEF, Block, Const, If, IRShader, Loop, Op, Value, sub_blocks, walk_ops
 
 
 class _Renamer:

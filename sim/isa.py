@@ -1,5 +1,10 @@
 """The SIMD instruction set: what the microprocessor sends to the PE array.
 
+(One module of about 900 lines on purpose: the instruction set is one concept,
+this docstring is its reference table, and the rest is one small frozen
+dataclass per instruction with its operand checks and ``touches()``; split
+by family, the table would be parted from the classes it documents.)
+
 The microprocessor runs a shader's uniform code and all uniform control flow
 and emits a *stream* of SIMD instructions (seed 6.1.6); a ``Stream`` is a
 list of the instructions below.  Operands are byte addresses in pixel
