@@ -18,9 +18,9 @@ from .diagnostics import Note
 from .source import Span
 from .symbols import (CONSTANTS, ERROR_T, FUNCTION_GLOBALS, GLOBALS_BY_KIND, LIGHT_GLOBALS,
                       SURFACE_GLOBALS, BodyContext, FunctionSignature, GlobalUse, Symbol,
-                      describe_varying_symbol, format_number, is_error, literal_value)
+                      describe_varying_symbol, is_error, literal_value)
 from .types import (BOOL_T, FLOAT, FLOAT_T, RENDERMAN_TYPES, STRING_T, VECTOR_T, FixedFormat, Type,
-                    in_range, max_value, min_value)
+                    format_number, in_range, max_value, min_value)
 
 
 class ExpressionChecker:

@@ -11,8 +11,7 @@ expressions and calls) and read by later passes:
   (how a shader uses one standard parameter), ``BodyContext`` (the state of
   checking one body);
 * ``ERROR_T`` / ``is_error``: the type of an expression that failed to check;
-  ``literal_value`` (a literal, -literal or PI as a Fraction) and
-  ``format_number`` (its exact spelling in messages).
+  ``literal_value``: a literal, -literal or PI as a Fraction.
 """
 from __future__ import annotations
 
@@ -164,12 +163,3 @@ def literal_value(expr: ast.Expr) -> Fraction | None:
             return -inner if expr.op == "-" else inner
     return None
 
-
-def format_number(value: Fraction) -> str:
-    if value.denominator == 1:
-        return str(value.numerator)
-    as_float = float(value)
-    text = repr(as_float)
-    if Fraction(as_float) == value:
-        return text
-    return f"{value.numerator}/{value.denominator}"

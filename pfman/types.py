@@ -149,3 +149,13 @@ VECTOR_T = Type(FLOAT, (3,), "transform_as_vector", spelled="vector")
 NORMAL_T = Type(FLOAT, (3,), "transform_as_normal", spelled="normal")
 
 RENDERMAN_TYPES = {"color": COLOR_T, "point": POINT_T, "vector": VECTOR_T, "normal": NORMAL_T}
+
+
+def format_number(value: Fraction) -> str:
+    """An exact, short spelling of a Fraction: integer, exact decimal, or p/q."""
+    if value.denominator == 1:
+        return str(value.numerator)
+    as_float = float(value)
+    if Fraction(as_float) == value:
+        return repr(as_float)
+    return f"{value.numerator}/{value.denominator}"

@@ -60,7 +60,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from . import ast
-from .types import FixedFormat, max_value, min_value
+from .types import FixedFormat, format_number, max_value, min_value
 
 #: The most bits a fixed-point value may have where it is stored (fixedfloat's
 #: FixedFormat: the PE's words); bottom-up widths may exceed it.
@@ -99,17 +99,7 @@ class FixedInfo:
         return FixedFormat(self.size - excess, self.exp - excess, self.signed)
 
     def __str__(self) -> str:
-        return f"{self.name} [{_show(self.lo)}, {_show(self.hi)}]"
-
-
-def _show(x: Fraction) -> str:
-    """An exact, short spelling: integer, exact decimal, or p/q."""
-    if x.denominator == 1:
-        return str(x.numerator)
-    as_float = float(x)
-    if Fraction(as_float) == x:
-        return repr(as_float)
-    return f"{x.numerator}/{x.denominator}"
+        return f"{self.name} [{format_number(self.lo)}, {format_number(self.hi)}]"
 
 
 def _floor(x: Fraction) -> Fraction:
@@ -402,7 +392,7 @@ def dump_widths(program: ast.Program) -> str:
                     continue
                 if node.fixed_final is not None:
                     lo, hi = node.value_range if node.value_range else (None, None)
-                    range_text = f" [{_show(lo)}, {_show(hi)}]" if lo is not None else ""
+                    range_text = f" [{format_number(lo)}, {format_number(hi)}]" if lo is not None else ""
                     text = " ".join(node.span.text.split())
                     if len(text) > 60:
                         text = text[:57] + "..."
