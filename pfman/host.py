@@ -282,7 +282,7 @@ def call(name, t, *args, variant: str = "exact"):
             raise NotImplementedError(f"the host cannot evaluate uniform {name}() with a {t} "
                                       f"result")
         items = [_elems(a, n) for a in args]
-        return value([_EXACT[name](*(Fraction(x[i]) for x in items)) for i in range(n)], t)
+        return value([_EXACT[name](*(_num(x[i], t) for x in items)) for i in range(n)], t)
     if name in MATHLIB_CALLS:
         return value(_math(name, n, args, variant), t)
     if name in isa.VECTOR_FUNCTIONS:          # dot and cross too: the IR ops of '.' and '^'

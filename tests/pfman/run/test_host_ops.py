@@ -41,3 +41,14 @@ def test_compare_logic_and_calls():
     assert np.allclose(n, [0.6, 0, 0.8]) and n.dtype == np.float32
     assert h.broadcast_value(h.value((1, 2, 3), F3), 2) == 3.0
     assert h.broadcast_value(h.value(0.5, F), 1) == 0.5              # a scalar repeats
+
+
+def test_fixed_helpers_are_exact_then_floored_and_wrapped():
+    Q3 = Type(FixedFormat(8, 4), (3,))
+    assert h.call("min", Q, Fraction(1, 2), Fraction(-3, 4)) == Fraction(-3, 4)
+    assert h.call("floor", Q, Fraction(-5, 4)) == -2
+    assert h.call("mod", Q, Fraction(-5, 4), Fraction(1)) == Fraction(3, 4)    # the sign of b
+    assert h.call("sign", Q, Fraction(-1, 16)) == -1
+    assert h.call("clamp", Q3, (Fraction(1), Fraction(3), Fraction(-9)), Fraction(0),
+                  Fraction(2)) == (1, 2, 0)
+    assert h.call("max", Q, Fraction(7), Fraction(9)) == 9 - 16      # 9 wraps in fixed<8,4>
