@@ -27,8 +27,15 @@ Reductions assumed (mathlib implements them; the kernel sees only the reduced ar
   pow       NOT a kernel here: pow = exp2(y log2 x) needs log2 x to ~2^-30 relative
             (a hi/lo result), which binary32 Horner cannot give; mathlib owns that path.
   sqrt      needs no polynomial.
+
+References: fitting.reference (deterministic float64 series, the same bits on every CPU),
+not numpy's np.sin & co. (whose last bits depend on the CPU); ``derivative`` is fit_f's, for
+the Hermite (fast) variants.
 """
 import numpy as np
+
+from . import reference as ref
+from .ulp import is_power_of_two
 
 F32 = np.float32
 
@@ -43,7 +50,7 @@ def bits_f32(b):
     return np.array(b, dtype=np.uint32).view(F32)[()]
 
 
-LN2 = float(np.log(2.0))
+LN2 = float(ref.LN2)
 PI4_UP = bits_f32(0x3F490FDB)          # RN32(pi/4) > pi/4
 SQRT2_M = bits_f32(0x3FB504F3)         # RN32(sqrt(2)) < sqrt(2): threshold for m
 LOG_LO = bits_f32(0x3F3504F3)          # SQRT2_M / 2 exactly
@@ -55,6 +62,11 @@ class Spec:
 
     reference(u)   float64 function of the kernel argument u (float64 array)
     fit_f(v)       the same function of the form variable v = u - shift (for fitting)
+    derivative(v)  d fit_f / dv (float64 array), for the fast variant's Hermite conditions
+    below          rule (u, f) -> mask of the lanes whose exact value lies just below |f|
+                   where the float64 reference f rounded up onto a power of two (fitting.ulp):
+                   sin u < u and atan u < u (u > 0), cos u < 1 (u != 0), 2^u < 1 (u < 0);
+                   None where that cannot happen (asin, tan: above u; logs: never 2^e)
     lo, hi         reduced domain of u, binary32 values, inclusive
     symmetric      domain is [-hi, hi] and the forms are odd/even, so the fit and the
                    measurement use u in [0, hi] (the negative half is bitwise mirrored)
@@ -62,14 +74,22 @@ class Spec:
     fast_form, fast_terms   the Hermite form of the fast variant
     """
 
-    def __init__(self, name, reference, fit_f, lo, hi, forms, fast_form, fast_terms,
-                 shift=0.0, symmetric=False, n_min=2, n_max=10):
+    def __init__(self, name, reference, fit_f, derivative, lo, hi, forms, fast_form, fast_terms,
+                 shift=0.0, symmetric=False, n_min=2, n_max=10, below=None):
         self.name, self.reference, self.fit_f = name, reference, fit_f
+        self.derivative, self._below = derivative, below
         self.lo, self.hi = F32(lo), F32(hi)
         self.shift = F32(shift)
         self.symmetric = symmetric
         self.forms, self.fast_form, self.fast_terms = forms, fast_form, fast_terms
         self.n_min, self.n_max = n_min, n_max
+
+    def below(self, u, f):
+        """Mask for fitting.ulp: exact value below |f|, f a power of two (see ``below``)."""
+        if self._below is None:
+            return None
+        u = np.asarray(u, dtype=np.float64)
+        return self._below(u, f) & is_power_of_two(f)
 
     def fit_interval(self):
         """[va, vb] in the form variable v = u - shift (float64)."""
@@ -77,28 +97,45 @@ class Spec:
         return lo - float(self.shift), float(self.hi) - float(self.shift)
 
 
-def _log2_1p(v):
-    return np.log1p(v) / LN2
+def _tiny_below(u, f):
+    return (f == u) & (u != 0)          # sin, atan: |f(u)| < |u|, and f rounded to u
+
+
+def _one_below_nonzero(u, f):
+    return (f == 1.0) & (u != 0)        # cos u < 1
+
+
+def _one_below_negative(u, f):
+    return (f == 1.0) & (u < 0)         # 2^u < 1
+
+
+def _log2_of_u(u):
+    return ref.log2_1p(np.asarray(u, dtype=np.float64) - 1.0)   # u - 1 exact on the domain
+
+
+def _ln_of_u(u):
+    return ref.log1p(np.asarray(u, dtype=np.float64) - 1.0)
 
 
 SPECS = [
-    Spec("sin", np.sin, np.sin, -PI4_UP, PI4_UP, ["odd", "oddc"], "oddc", 3, symmetric=True,
-         n_max=5),
-    Spec("cos", np.cos, np.cos, -PI4_UP, PI4_UP, ["cosw", "even1"], "even", 3, symmetric=True,
-         n_max=6),
-    Spec("tan", np.tan, np.tan, -PI4_UP, PI4_UP, ["odd"], "oddc", 3, symmetric=True, n_min=5,
-         n_max=12),
-    Spec("asin", np.arcsin, np.arcsin, -0.5, 0.5, ["odd"], "oddc", 3, symmetric=True, n_min=3,
-         n_max=9),
-    Spec("atan", np.arctan, np.arctan, -1.0, 1.0, ["odd"], "oddc", 3, symmetric=True, n_min=6,
-         n_max=14),
-    Spec("atan_r", np.arctan, np.arctan, -0.5, 0.5, ["odd"], "oddc", 3,
-         symmetric=True, n_min=3, n_max=8),
-    Spec("exp2", np.exp2, np.exp2, -0.5, 0.5, ["one", "poly"], "poly", 4, n_min=5, n_max=8),
-    Spec("log2", np.log2, _log2_1p, LOG_LO, LOG_HI, ["x15_xp", "x_xp"], "xp", 4, shift=1.0,
-         n_min=6, n_max=11),
-    Spec("ln", np.log, np.log1p, LOG_LO, LOG_HI, ["x_x2p", "xp"], "xp", 4, shift=1.0,
-         n_min=6, n_max=10),
+    Spec("sin", ref.sin, ref.sin, ref.d_sin, -PI4_UP, PI4_UP, ["odd", "oddc"], "oddc", 3,
+         symmetric=True, n_max=5, below=_tiny_below),
+    Spec("cos", ref.cos, ref.cos, ref.d_cos, -PI4_UP, PI4_UP, ["cosw", "even1"], "even", 3,
+         symmetric=True, n_max=6, below=_one_below_nonzero),
+    Spec("tan", ref.tan, ref.tan, ref.d_tan, -PI4_UP, PI4_UP, ["odd"], "oddc", 3,
+         symmetric=True, n_min=5, n_max=12),
+    Spec("asin", ref.arcsin, ref.arcsin, ref.d_arcsin, -0.5, 0.5, ["odd"], "oddc", 3,
+         symmetric=True, n_min=3, n_max=9),
+    Spec("atan", ref.arctan, ref.arctan, ref.d_arctan, -1.0, 1.0, ["odd"], "oddc", 3,
+         symmetric=True, n_min=6, n_max=14, below=_tiny_below),
+    Spec("atan_r", ref.arctan, ref.arctan, ref.d_arctan, -0.5, 0.5, ["odd"], "oddc", 3,
+         symmetric=True, n_min=3, n_max=8, below=_tiny_below),
+    Spec("exp2", ref.exp2, ref.exp2, ref.d_exp2, -0.5, 0.5, ["one", "poly"], "poly", 4,
+         n_min=5, n_max=8, below=_one_below_negative),
+    Spec("log2", _log2_of_u, ref.log2_1p, ref.d_log2_1p, LOG_LO, LOG_HI, ["x15_xp", "x_xp"],
+         "xp", 4, shift=1.0, n_min=6, n_max=11),
+    Spec("ln", _ln_of_u, ref.log1p, ref.d_log1p, LOG_LO, LOG_HI, ["x_x2p", "xp"], "xp", 4,
+         shift=1.0, n_min=6, n_max=10),
 ]
 
 BY_NAME = {s.name: s for s in SPECS}

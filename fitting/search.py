@@ -16,7 +16,7 @@ from .datafile import make_entry, sig
 from .forms import FORMS
 from .kernels import evaluate
 from .minimax import RelativeProblem
-from .rounding import polish, round_coefficients
+from .rounding import polish, round32, round_coefficients
 from .ulp import ulp_error
 
 TARGET_ULP = 1.0
@@ -31,10 +31,11 @@ class Sampled:
         self.spec = spec
         self.u = measure.sample(spec)
         self.f = spec.reference(self.u.astype(np.float64))
+        self.below = spec.below(self.u, self.f)
 
     def max_ulp(self, form, coef32):
         y = evaluate(make_entry(self.spec, "exact", form, coef32), self.u)
-        return float(np.max(ulp_error(y, self.f)))
+        return float(np.max(ulp_error(y, self.f, self.below)))
 
 
 def candidate(spec, form, n, sampled):
@@ -50,12 +51,14 @@ def candidate(spec, form, n, sampled):
     return row, (coef32, rel64, rel_rounded)
 
 
-def search_exact(spec, log=print):
-    """Return the exact entry (without its exhaustive error record), with the search rows."""
+def search_exact(spec, log=print, only=None):
+    """Return the exact entry (without its exhaustive error record), with the search rows.
+    ``only`` = (form, n): try just that candidate (a quick re-derivation of a known winner;
+    its search rows are then just that candidate's)."""
     sampled = Sampled(spec)
     rows, fits = [], []
-    for form in spec.forms:
-        for n in range(spec.n_min, spec.n_max + 1):
+    for form in ([only[0]] if only else spec.forms):
+        for n in ([only[1]] if only else range(spec.n_min, spec.n_max + 1)):
             met = [f for f in fits if f[1] <= TARGET_ULP]
             if met and n > min(f[0] for f in met):
                 break
@@ -83,10 +86,11 @@ def search_exact(spec, log=print):
 
 
 def build_fast(spec):
-    """Hermite entry (coefficients rounded to nearest binary32) for spec."""
+    """Hermite entry for spec: the exact solution of the conditions (hermite.py) rounded to
+    nearest binary32 for the coefficients, to float64 for ``hermite_f64``."""
     form = FORMS[spec.fast_form]
     va, vb = spec.fit_interval()        # symmetric domains: [0, hi], the exact fit's range
-    c64 = hermite.hermite(form, spec.fit_f, spec.fast_terms, va, vb)
-    entry = make_entry(spec, "fast", spec.fast_form, np.array(c64, dtype=np.float32))
-    entry["hermite_f64"] = [float.hex(float(c)) for c in c64]
+    exact = hermite.hermite_exact(form, spec.fit_f, spec.derivative, spec.fast_terms, va, vb)
+    entry = make_entry(spec, "fast", spec.fast_form, np.array([round32(c) for c in exact]))
+    entry["hermite_f64"] = [float.hex(float(c)) for c in exact]
     return entry
