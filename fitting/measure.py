@@ -9,8 +9,10 @@ tests/fitting/test_kernels.py checks on a sample.
 Error = fitting.ulp.ulp_error against spec.reference in float64 (ulp of the binade of
 the exact value); relative error |y - f| / |f|.  Exhaustive runs are split into
 chunks of CHUNK bit patterns (each swept in slices of SUB), evaluated by a process
-pool and merged in each job's chunk order, so the result (including the float64 sum
-behind the mean) does not depend on scheduling or on the number of processes.
+pool and merged in each job's chunk order, so the result does not depend on scheduling or
+on the number of processes.  The sum behind the mean is exact: each ulp error is truncated
+to a multiple of 2^-32 ulp and summed as integers (``exact_sum``), so no summation order
+(numpy's pairwise blocking, SIMD width) can change it.
 Chunks of specs with the same reference function and the same chunk start (atan and
 atan_r: np.arctan on [0, 1/2]) are swept together, so f is computed once for both;
 each spec still sees exactly its own slices, so its numbers are those of a lone sweep.
@@ -20,8 +22,9 @@ import multiprocessing as mp
 
 import numpy as np
 
-from . import kernels
+from . import kernels, linalg
 from .functions import BY_NAME, f32_bits
+from .pcg64 import PCG64Stream
 from .ulp import inv_ulp32
 
 F32 = np.float32
@@ -44,12 +47,29 @@ def count(spec):
     return sum(b - a for a, b in segments(spec))
 
 
-def stats(entries_y, f, x):
+_SUM_SCALE = float(2 ** 32)
+
+
+def exact_sum(e) -> float:
+    """sum of the nonnegative float64 values e, each truncated to a multiple of 2^-32,
+    computed exactly (Python integers) and rounded once to float64 (inf if any is inf).
+    int64 parts while every value is below 2^30 and a slice has at most 2^22 lanes."""
+    scaled = np.floor(np.asarray(e, dtype=np.float64) * _SUM_SCALE)
+    if scaled.size and not scaled.max() < 2.0 ** 62:       # huge errors (or inf): exact ints
+        return float(sum(int(v) for v in scaled.tolist())) / 2 ** 32 if np.isfinite(
+            scaled).all() else float("inf")
+    q = scaled.astype(np.int64)
+    hi, lo = q >> 24, q & ((1 << 24) - 1)           # each part's sum fits in int64
+    total = (int(hi.sum()) << 24) + int(lo.sum())
+    return total / 2 ** 32
+
+
+def stats(entries_y, f, x, below=None):
     """Per-entry (max ulp, argmax u bits, sum ulp, max rel, n) at points x with reference f.
 
     max rel is the max of d/|f| with 0 where d = 0: d/|f| is +0 there unless f = 0 too
     (NaN, which fmax skips; the initial 0 stands in for it), inf where only f = 0."""
-    inv = inv_ulp32(f)
+    inv = inv_ulp32(f, below)
     af = np.abs(f)
     out = []
     for y in entries_y:
@@ -58,7 +78,7 @@ def stats(entries_y, f, x):
         i = int(np.argmax(e))
         with np.errstate(divide="ignore", invalid="ignore"):
             rel = np.fmax.reduce(d / af, initial=0.0)
-        out.append((float(e[i]), int(x[i:i + 1].view(np.uint32)[0]), float(np.sum(e)),
+        out.append((float(e[i]), int(x[i:i + 1].view(np.uint32)[0]), exact_sum(e),
                     float(rel), len(x)))
     return out
 
@@ -89,7 +109,7 @@ def _sweep(task):
             k = min(a + SUB, m_stop) - a
             xs, fs = x[:k], f[:k]
             ys = [kernels.evaluate(e, xs) for e in entries]
-            for j, s in enumerate(stats(ys, fs, xs)):
+            for j, s in enumerate(stats(ys, fs, xs, spec.below(xs, fs))):
                 acc[j] = merge(acc[j], s)
     return accs
 
@@ -170,13 +190,15 @@ def exhaustive(jobs, processes=2, pool=None):
 
 def sample(spec, n=1 << 20, seed=1998):
     """Deterministic sample of the measured set: strided + random + both ends of each
-    segment (the ends, where the errors of these kernels peak, get 2^15 points each)."""
-    rng = np.random.default_rng(seed)
+    segment (the ends, where the errors of these kernels peak, get 2^15 points each).
+    The random part is numpy's default_rng(seed).integers stream, fixed in fitting.pcg64 so
+    that it cannot change with numpy's version."""
+    rng = PCG64Stream(seed)
     parts = []
     for a, b in segments(spec):
         share = max(1, int(n * (b - a) / count(spec)))
-        parts.append(np.linspace(a, b - 1, share // 2).astype(np.uint64))
-        parts.append(rng.integers(a, b, share // 2, dtype=np.uint64))
+        parts.append(linalg.linspace(float(a), float(b - 1), share // 2).astype(np.uint64))
+        parts.append(rng.integers(a, b, share // 2))
         parts.append(np.arange(a, min(b, a + (1 << 15)), dtype=np.uint64))
         parts.append(np.arange(max(a, b - (1 << 15)), b, dtype=np.uint64))
     bits = np.unique(np.concatenate(parts)).astype(np.uint32)

@@ -17,11 +17,17 @@ and alternates LP solves with grid refinement (points where the error on a much
 finer grid has the largest local extrema beyond the LP optimum are added) until the
 fine-grid maximum equals the LP optimum to 1e-6 relative (or float64 noise, NOISE) --
 a discrete analogue of the Remez exchange.
+
+Machine independence: every matrix product, factorisation and solve goes through
+fitting.linalg (elementwise float64 in a fixed order, math.fsum), never BLAS/LAPACK; grids
+come from linalg.linspace and chebyshev.nodes; ties in the choice of refinement points are
+broken by a stable sort.  nlopt's SLSQP is self-contained C (no BLAS) and gets the same
+inputs everywhere, so the whole fit is the same computation on every machine.
 """
 import nlopt
 import numpy as np
 
-from . import chebyshev
+from . import chebyshev, linalg
 
 # float64 evaluation noise of a relative error: below this, grid refinement stops.
 NOISE = 1e-15
@@ -31,11 +37,11 @@ def minimax_lp(M, b, maxeval=3000):
     """Return (c, t): c minimising max|M c - b| over the rows, and that maximum."""
     M = np.asarray(M, dtype=np.float64)
     b = np.asarray(b, dtype=np.float64)
-    Q, R = np.linalg.qr(M)
-    z0 = Q.T @ b
-    scale = np.max(np.abs(Q @ z0 - b))
+    Q, R = linalg.qr(M)
+    z0 = linalg.rmatvec(Q, b)
+    scale = np.max(np.abs(linalg.matvec(Q, z0) - b))
     if scale == 0.0:
-        return np.linalg.solve(R, z0), 0.0
+        return linalg.solve_upper(R, z0), 0.0
     bs = b / scale
     k = M.shape[1]
     m = M.shape[0]
@@ -50,7 +56,7 @@ def minimax_lp(M, b, maxeval=3000):
     best = {"err": np.inf, "z": z0 / scale}
 
     def constraints(result, v, grad):
-        r = Q @ v[:k] - bs
+        r = linalg.matvec(Q, v[:k]) - bs
         err = np.max(np.abs(r))
         if err < best["err"]:
             best["err"], best["z"] = err, v[:k].copy()
@@ -71,8 +77,8 @@ def minimax_lp(M, b, maxeval=3000):
     except nlopt.RoundoffLimited:
         pass  # SLSQP at the limit of float64; keep the best point it visited
     z = best["z"] * scale
-    c = np.linalg.solve(R, z)
-    return c, float(np.max(np.abs(M @ c - b)))
+    c = linalg.solve_upper(R, z)
+    return c, float(np.max(np.abs(linalg.matvec(M, c) - b)))
 
 
 def local_extrema(e):
@@ -93,7 +99,7 @@ class RelativeProblem:
         self.form, self.f, self.n = form, f, n
         self.xa, self.xb = xa, xb
         self.grid = self._clean(chebyshev.nodes(xa, xb, grid))
-        fx = np.concatenate([np.linspace(xa, xb, fine), chebyshev.nodes(xa, xb, fine)])
+        fx = np.concatenate([linalg.linspace(xa, xb, fine), chebyshev.nodes(xa, xb, fine)])
         self.fine = self._clean(np.unique(fx))
         ta, tb = form.T(np.array([xa, xb], dtype=np.float64))
         self.ta, self.tb = min(ta, tb), max(ta, tb)
@@ -108,14 +114,17 @@ class RelativeProblem:
         fx = self.f(x)
         T, A, B = F.T(x), F.A(x), F.B(x)
         target = (fx - A) / fx
+        powers = [np.ones_like(T)]
+        for _ in range(1, self.n):
+            powers.append(powers[-1] * T)       # T^j by repeated products (not np.power)
         for j, v in fixed.items():
-            target = target - v * B * T ** j / fx
+            target = target - v * B * powers[j] / fx
         free = [j for j in range(self.n) if j not in fixed]
         if basis == "chebyshev":
             assert not fixed
             Phi = chebyshev.basis(T, self.ta, self.tb, self.n)
         else:
-            Phi = np.stack([T ** j for j in free], axis=1)
+            Phi = np.stack([powers[j] for j in free], axis=1)
         return Phi * (B / fx)[:, None], target, free
 
     def relative_error(self, coef, x):
@@ -137,7 +146,7 @@ class RelativeProblem:
                 break
             idx = local_extrema(e)
             idx = idx[np.abs(e[idx]) > t]
-            idx = idx[np.argsort(-np.abs(e[idx]))[: 4 * len(free)]]
+            idx = idx[np.argsort(-np.abs(e[idx]), kind="stable")[: 4 * len(free)]]
             pts = np.unique(np.concatenate([pts, self.fine[idx]]))
         return coef, emax
 

@@ -21,7 +21,7 @@ def lone(name, start, stop):
     for a in range(start, stop, SUB):
         x = np.arange(a, min(a + SUB, stop), dtype=np.uint32).view(np.float32)
         f = spec.reference(x.astype(np.float64))
-        st = measure.stats([kernels.evaluate(e, x) for e in ents], f, x)
+        st = measure.stats([kernels.evaluate(e, x) for e in ents], f, x, spec.below(x, f))
         acc = [measure.merge(r, s) for r, s in zip(acc, st)]
     return acc
 
@@ -38,10 +38,11 @@ def test_fused_sweep_matches_lone_sweeps():
     # and against a flat computation (sum only to rounding: different grouping)
     x = np.arange(start, 0x3f000001, dtype=np.uint32).view(np.float32)
     for e, st in zip(entries("atan_r"), got[1]):
-        err = ulp_error(kernels.evaluate(e, x), np.arctan(x.astype(np.float64)))
+        err = ulp_error(kernels.evaluate(e, x), BY_NAME["atan_r"].reference(x.astype(np.float64)))
         assert st[0] == np.max(err) and st[4] == len(x)
         assert st[1] == int(x[np.argmax(err)].view(np.uint32))
-        assert np.isclose(st[2], np.sum(err), rtol=1e-12, atol=0)
+        # the sum truncates each error to 2^-32 ulp (measure.exact_sum)
+        assert abs(st[2] - np.sum(err)) <= len(x) * 2.0 ** -32 + 1e-9 * np.sum(err)
 
 
 def test_fusion_only_for_shared_reference():
@@ -74,3 +75,24 @@ def test_stats_relative_error_edge_cases():
     assert r0 == float(want) and n0 == 4
     assert r1 == np.inf
     assert m1 == 2.0 ** -140 / 2.0 ** -149   # ulp clamped to the subnormal spacing
+
+
+def test_exact_sum_is_order_free_and_exact():
+    rng = np.random.default_rng(8)
+    e = rng.uniform(0, 3000, 1 << 16) ** rng.uniform(0.5, 1.5, 1 << 16)
+    q = [int(np.floor(v * 2.0 ** 32)) for v in e]           # truncated to 2^-32, exactly
+    want = sum(q) / 2 ** 32
+    assert measure.exact_sum(e) == want == measure.exact_sum(e[::-1])
+    assert measure.exact_sum(np.array([2.0 ** 40, 1.0])) == 2.0 ** 40 + 1.0   # big-int path
+
+
+def test_below_rule_uses_the_lower_binade():
+    # 2^u for tiny u < 0 is 1 - tiny: float64 rounds it to 1.0, the exact value is in
+    # [1/2, 1), so an error is counted in ulps of 2^-24, not 2^-23
+    spec = BY_NAME["exp2"]
+    u = np.array([-1e-17, 1e-17, -0.25], dtype=np.float32)
+    f = spec.reference(u.astype(np.float64))
+    assert list(spec.below(u, f)) == [True, False, False]
+    y = np.float32(1.0) - np.float32(2.0 ** -24)             # one ulp below 1
+    assert ulp_error(np.array([y]), f[:1], spec.below(u[:1], f[:1]))[0] == 1.0
+    assert ulp_error(np.array([y]), f[:1])[0] == 0.5
