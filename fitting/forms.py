@@ -28,14 +28,56 @@ Forms (x is the kernel argument after the optional shift, see kernels.py):
              x then has <= 23 significant bits and so has 3x; checked in the tests)
 (x2 is computed before Horner where it is used; products in parentheses are one op.)
 """
+from fractions import Fraction
+
 import numpy as np
 
 F32 = np.float32
+F64 = np.float64
 ONE32 = np.float32(1.0)
 
 
+def _horner64(coef, x):
+    """sum coef[j] x^j in float64 by Horner, elementwise (the same bits on every machine)."""
+    p = np.full(np.shape(x), float(coef[-1]), dtype=F64)
+    for c in coef[-2::-1]:
+        p = p * x + float(c)
+    return p
+
+
+class Piece:
+    """A fixed polynomial piece (T, A or B) of a form: exact coefficients in x, c[0] first."""
+
+    def __init__(self, *coef):
+        self.coef = tuple(Fraction(c) for c in coef)
+
+    def __call__(self, x):
+        """float64 value at the float64 array x (Horner: x*x for x^2, and so on)."""
+        return _horner64(self.coef, np.asarray(x, dtype=F64))
+
+    def exact(self, x: Fraction) -> Fraction:
+        return sum((c * x ** j for j, c in enumerate(self.coef)), Fraction(0))
+
+    def times(self, other: "Piece") -> "Piece":
+        out = [Fraction(0)] * (len(self.coef) + len(other.coef) - 1)
+        for i, a in enumerate(self.coef):
+            for j, b in enumerate(other.coef):
+                out[i + j] += a * b
+        return Piece(*out)
+
+    def power(self, j: int) -> "Piece":
+        p = Piece(1)
+        for _ in range(j):
+            p = p.times(self)
+        return p
+
+    def derivative(self) -> "Piece":
+        return Piece(*([j * c for j, c in enumerate(self.coef)][1:] or [0]))
+
+
 class Form:
-    """One evaluation form: float64 pieces for fitting, float32 evaluator for the PE order."""
+    """One evaluation form: exact pieces T, A, B (float64 for fitting, exact for the Hermite
+    conditions) and the float32 evaluator that fixes the PE's op order."""
 
     def __init__(self, name, formula, T, A, B, odd_symmetric=False, even_symmetric=False):
         self.name = name
@@ -45,10 +87,14 @@ class Form:
         self.odd_symmetric = odd_symmetric
         self.even_symmetric = even_symmetric
 
+    def column(self, j: int) -> Piece:
+        """The exact polynomial B(x) T(x)^j multiplying coefficient c[j]."""
+        return self.B.times(self.T.power(j))
+
     def value64(self, coef, x):
-        """float64 value of the form (exact arithmetic up to float64 rounding)."""
-        x = np.asarray(x, dtype=np.float64)
-        return self.A(x) + self.B(x) * np.polynomial.polynomial.polyval(self.T(x), coef)
+        """float64 value A(x) + B(x) P(T(x)), elementwise Horner (no numpy polynomial code)."""
+        x = np.asarray(x, dtype=F64)
+        return self.A(x) + self.B(x) * _horner64(coef, self.T(x))
 
     def eval32(self, coef32, x):
         """binary32 evaluation in the documented op order; x float32 array."""
@@ -126,22 +172,19 @@ def _x15_xp(c, x):
 _EVAL32 = {"cosw": _cosw, "x15_xp": _x15_xp, "poly": _poly, "one": _one, "xp": _xp, "x_xp": _x_xp, "x_x2p": _x_x2p,
            "odd": _odd, "oddc": _oddc, "even": _even, "even1": _even1}
 
-_id = lambda x: x
-_sq = lambda x: x * x
-_zero = lambda x: np.zeros_like(x)
-_unit = lambda x: np.ones_like(x)
+_X, _X2, _ZERO, _ONE = Piece(0, 1), Piece(0, 0, 1), Piece(0), Piece(1)
 
 FORMS = {f.name: f for f in [
-    Form("poly", "P(x)", _id, _zero, _unit),
-    Form("one", "1 + x*P(x)", _id, _unit, _id),
-    Form("xp", "x*P(x)", _id, _zero, _id),
-    Form("x_xp", "x + x*P(x)", _id, _id, _id),
-    Form("x_x2p", "x + x^2*P(x)", _id, _id, _sq),
-    Form("odd", "x + x^3*P(x^2)", _sq, _id, lambda x: x * x * x, odd_symmetric=True),
-    Form("oddc", "x*P(x^2)", _sq, _zero, _id, odd_symmetric=True),
-    Form("even", "P(x^2)", _sq, _zero, _unit, even_symmetric=True),
-    Form("even1", "1 + x^2*P(x^2)", _sq, _unit, _sq, even_symmetric=True),
-    Form("cosw", "1 - x^2/2 + x^4*P(x^2)", _sq, lambda x: 1 - 0.5 * x * x,
-         lambda x: x ** 4, even_symmetric=True),
-    Form("x15_xp", "1.5*x + x*P(x)", _id, lambda x: 1.5 * x, _id),
+    Form("poly", "P(x)", _X, _ZERO, _ONE),
+    Form("one", "1 + x*P(x)", _X, _ONE, _X),
+    Form("xp", "x*P(x)", _X, _ZERO, _X),
+    Form("x_xp", "x + x*P(x)", _X, _X, _X),
+    Form("x_x2p", "x + x^2*P(x)", _X, _X, _X2),
+    Form("odd", "x + x^3*P(x^2)", _X2, _X, Piece(0, 0, 0, 1), odd_symmetric=True),
+    Form("oddc", "x*P(x^2)", _X2, _ZERO, _X, odd_symmetric=True),
+    Form("even", "P(x^2)", _X2, _ZERO, _ONE, even_symmetric=True),
+    Form("even1", "1 + x^2*P(x^2)", _X2, _ONE, _X2, even_symmetric=True),
+    Form("cosw", "1 - x^2/2 + x^4*P(x^2)", _X2, Piece(1, 0, Fraction(-1, 2)),
+         Piece(0, 0, 0, 0, 1), even_symmetric=True),
+    Form("x15_xp", "1.5*x + x*P(x)", _X, Piece(0, Fraction(3, 2)), _X),
 ]}

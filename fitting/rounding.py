@@ -12,9 +12,30 @@ float64 relative error with nothing left to refit.
 (the only error that matters): coordinate search over +-1 ulp changes of each
 coefficient, accepted while the sampled max ulp error decreases.
 """
+from fractions import Fraction
+
 import numpy as np
 
 F32 = np.float32
+
+
+def round32(q: Fraction) -> np.float32:
+    """The binary32 value nearest to the rational q (ties to even), normal range only."""
+    q = Fraction(q)
+    if q == 0:
+        return F32(0.0)
+    sign, m = (-1 if q < 0 else 1), abs(q)
+    e = m.numerator.bit_length() - m.denominator.bit_length()   # 2^(e-1) <= m < 2^(e+1)
+    if Fraction(2) ** e > m:
+        e -= 1                                                  # now 2^e <= m < 2^(e+1)
+    if not -126 <= e <= 127:
+        raise ValueError(f"round32: {float(q)!r} is outside binary32's normal range")
+    scaled = m * Fraction(2) ** (23 - e)                        # in [2^23, 2^24)
+    k, rem = divmod(scaled.numerator, scaled.denominator)
+    twice = 2 * rem
+    if twice > scaled.denominator or (twice == scaled.denominator and k % 2 == 1):
+        k += 1
+    return F32(sign * k * 2.0 ** (e - 23))
 
 
 def neighbours32(v):
