@@ -1,4 +1,5 @@
-"""python -m fitting [--check] [--only sin,cos] [--out PATH] [--processes N]
+"""python -m fitting [--check [--no-measure] [--chosen-only]] [--only sin,cos] [--out PATH]
+[--processes N]
 
 Regenerates mathlib/polynomials.json deterministically (sorted keys, fixed number
 formatting, no timestamps): search + rounding per function (search.py), fast Hermite
@@ -6,8 +7,18 @@ variants (hermite.py), then the exhaustive binary32 error measurement of every e
 (measure.py).  --check regenerates and compares with the file byte for byte (with
 --only: compares just those functions' entries) and exits 1 on a difference.
 With --processes N > 1 (default 2) the searches and the measurement sweeps share one
-fork pool (see build); the output is the same for every N.  Full run on the 2-core
-machine: ~145 s (was 233 s with the searches run one after another).
+fork pool (see build); the output is the same for every N.
+
+Every number written is the same on every CPU, OpenBLAS kernel, thread count and numpy
+2.x version: no BLAS/LAPACK, no numpy transcendental function and no order-dependent
+reduction lies on the way to it (fitting.reference, fitting.linalg, measure.exact_sum,
+fitting.pcg64; tests/fitting/test_machine_independence.py runs --check under several
+OpenBLAS kernels).
+
+Quicker partial checks (they compare less; --check alone is the full one):
+  --no-measure    skip the exhaustive measurement; compare every field but "error"
+  --chosen-only   re-derive only each function's chosen exact candidate (its form and terms
+                  from the file); compare every field but the "search" rows
 """
 import argparse
 import multiprocessing as mp
@@ -39,33 +50,36 @@ NOTES = [
 ]
 
 
-def _search_job(name, quiet):
+def _search_job(name, quiet, only=None):
     """One function's search + fast variant (runs in a pool worker)."""
     spec = BY_NAME[name]
     log = (lambda *_: None) if quiet else (lambda m: print(m, file=sys.stderr, flush=True))
     t = time.time()
-    out = {"exact": search_exact(spec, log=log), "fast": build_fast(spec)}
+    out = {"exact": search_exact(spec, log=log, only=only), "fast": build_fast(spec)}
     return out, time.time() - t
 
 
-def build(specs, processes=2, log=print, quiet=False):
+def build(specs, processes=2, log=print, quiet=False, measure_errors=True, chosen=None):
     """Search every spec, then measure its entries exhaustively.
 
     With processes > 1 everything runs in one fork pool: all searches are queued
     first, and each function's measurement sweeps are queued as soon as its search
     is done, so the cores stay busy.  Each search is the same computation wherever it
     runs, and measurements are merged in chunk order (measure.Pending), so the output
-    does not depend on the process count.
+    does not depend on the process count.  ``measure_errors=False`` skips the measurement;
+    ``chosen`` (name -> (form, n)) restricts each search to that candidate.
     """
+    chosen = chosen or {}
     measure.tune_malloc()
     t0 = time.time()
     funcs, pending = {}, []
     pool = mp.get_context("fork").Pool(processes) if processes > 1 else None
     try:
         if pool is None:
-            searches = [_search_job(s.name, quiet) for s in specs]
+            searches = [_search_job(s.name, quiet, chosen.get(s.name)) for s in specs]
         else:
-            searches = [pool.apply_async(_search_job, (s.name, quiet)) for s in specs]
+            searches = [pool.apply_async(_search_job, (s.name, quiet, chosen.get(s.name)))
+                        for s in specs]
         # Specs sharing a reference function (atan, atan_r) are measured in one sweep
         # (measure.fused_tasks), queued once the group's last search is done.
         groups = {}
@@ -75,7 +89,7 @@ def build(specs, processes=2, log=print, quiet=False):
             funcs[spec.name], dt = job if pool is None else job.get()
             log(f"{spec.name}: search {dt:.1f} s (done at {time.time() - t0:.1f} s)")
             group = groups[id(spec.reference)]
-            if spec is group[-1]:
+            if measure_errors and spec is group[-1]:
                 jobs = [(g, [funcs[g.name]["exact"], funcs[g.name]["fast"]]) for g in group]
                 pending.append((group, measure.Pending(jobs, pool)))
         t = time.time()
@@ -92,6 +106,12 @@ def build(specs, processes=2, log=print, quiet=False):
     return funcs
 
 
+def _comparable(function_entries, skip):
+    """The text of one function's entries without the fields in ``skip``."""
+    return dumps({v: {k: x for k, x in e.items() if k not in skip}
+                  for v, e in function_entries.items()})
+
+
 def document(funcs):
     return {"format": "pixelflow-polynomials-1",
             "forms": {name: f.formula for name, f in sorted(FORMS.items())},
@@ -105,17 +125,35 @@ def main(argv=None):
     ap.add_argument("--out", default=str(PATH))
     ap.add_argument("--processes", type=int, default=2)
     ap.add_argument("--quiet", action="store_true")
+    ap.add_argument("--no-measure", action="store_true",
+                    help="with --check: skip the exhaustive measurement, compare all but 'error'")
+    ap.add_argument("--chosen-only", action="store_true",
+                    help="with --check: re-derive only the chosen exact candidates, compare all "
+                         "but the 'search' rows")
     a = ap.parse_args(argv)
+    if (a.no_measure or a.chosen_only) and not a.check:
+        ap.error("--no-measure and --chosen-only go with --check (they write partial entries)")
     log = (lambda *_: None) if a.quiet else (lambda m: print(m, file=sys.stderr, flush=True))
     names = [n for n in a.only.split(",") if n]
+    unknown = sorted(set(names) - set(BY_NAME))
+    if unknown:
+        ap.error(f"--only: no kernel {', '.join(unknown)}; have {', '.join(BY_NAME)}")
     specs = [s for s in SPECS if not names or s.name in names]
+    chosen = None
+    if a.chosen_only:
+        old = load(a.out)["functions"]
+        chosen = {s.name: (old[s.name]["exact"]["form"], old[s.name]["exact"]["terms"])
+                  for s in specs}
     t0 = time.time()
-    funcs = build(specs, a.processes, log, a.quiet)
+    funcs = build(specs, a.processes, log, a.quiet, not a.no_measure, chosen)
     log(f"total {time.time() - t0:.1f} s")
     if a.check:
         old = load(a.out)
-        if names:
-            same = all(dumps(old["functions"][n]) == dumps(funcs[n]) for n in names)
+        skip = {"error"} if a.no_measure else set()
+        skip |= {"search"} if a.chosen_only else set()
+        if names or skip:
+            same = all(_comparable(old["functions"][s.name], skip) ==
+                       _comparable(funcs[s.name], skip) for s in specs)
         else:
             same = dumps(old) == dumps(document(funcs))
         print("identical" if same else "DIFFERENT")
