@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .forms import FORMS
+from .reference import log2 as ref_log2
 
 PATH = Path(__file__).resolve().parent.parent / "mathlib" / "polynomials.json"
 F32 = np.float32
@@ -65,7 +66,7 @@ def error_record(st, method, mirrored):
     m, arg, total, rel, n = st
     u = float(np.array(arg, dtype=np.uint32).view(F32))
     return {"max_ulp": sig(m), "mean_ulp": sig(total / n), "argmax_u": float.hex(u),
-            "max_rel": sig(rel), "rel_bits": sig(-np.log2(rel), 4) if rel > 0 else None,
+            "max_rel": sig(rel), "rel_bits": sig(-ref_log2(rel), 4) if rel > 0 else None,
             "inputs_measured": int(n), "inputs_covered": int(2 * n if mirrored else n),
             "method": method}
 
