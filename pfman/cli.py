@@ -10,6 +10,7 @@ Subcommands:
     pfman parse --dump-ast FILE       print the AST (the golden-file format)
     pfman compile FILE --emit {ir,ssa,python,stream,memory}   (pfman.compile_cli)
     pfman info FILE                   parameters, memory map, cost (pfman.info_cli)
+    pfman render SCENE.py -o OUT.png  render a sim.gl scene (pfman.render_cli)
 
 To add a subcommand (e.g. `compile`, `info`): write `add_<name>_command(subparsers)`
 that registers a parser with `set_defaults(handler=...)`, and append it to
@@ -103,7 +104,14 @@ def add_info_command(subparsers) -> None:
     add(subparsers)
 
 
-SUBCOMMANDS = [add_check_command, add_parse_command, add_compile_command, add_info_command]
+def add_render_command(subparsers) -> None:
+    """`pfman render` (pfman.render_cli; imported lazily like compile)."""
+    from .render_cli import add_render_command as add
+    add(subparsers)
+
+
+SUBCOMMANDS = [add_check_command, add_parse_command, add_compile_command, add_info_command,
+               add_render_command]
 
 
 class _ArgumentParser(argparse.ArgumentParser):

@@ -249,12 +249,15 @@ class Shader:
         return result
 
     def _place_light(self, light, uniforms, hw, P, region):
-        """The light's streams with its Ps, L and Cl in this surface's
-        communication area (the surface's own P, L and Cl when it has them;
-        else slots at the high-water mark) and its working area above."""
+        """The light's streams with its Ps, L and Cl (and an OpenGL light's
+        Cla, Cls) in this surface's communication area (the surface's own
+        slots when it has them; else slots at the high-water mark) and its
+        working area above."""
         fixed_at, top = {}, hw
         mine = {name: at for name, _, at, _ in self.allocation.fixed}
-        for name in ("L", "Cl"):
+        # an OpenGL light's ambient and specular colours (seed 4.4) travel like Cl
+        extra = tuple(n for n in ("Cla", "Cls") if light.fixed_address(n) is not None)
+        for name in ("L", "Cl") + extra:
             if name in mine:
                 fixed_at[name] = mine[name]
             else:

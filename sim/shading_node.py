@@ -35,7 +35,9 @@ What a region costs (everything its array executes)
    instance's k-th illuminance): each instance runs its segment before it
    (pre-illum, or the post-illum of the previous one); then each enabled light
    runs **once** and every instance whose illum stream uses it runs that
-   stream.  The light works above the retained high-water mark of the
+   stream.  (A surface with two illuminance statements -- pf_plastic's
+   explicit loop and its ambient() -- makes a second phase, in which the
+   lights run again: once per phase, not once per surface.)  The light works above the retained high-water mark of the
    greediest instance present, writing its L, Cl (and an OpenGL light's Cla,
    Cls) into a communication area just above that mark; L is negated there
    (surface to light, three float negations, charged to the light); each user
@@ -57,6 +59,7 @@ executions instead of n).
 from __future__ import annotations
 
 import hashlib
+import threading
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -491,7 +494,13 @@ class _Node:
         return res
 
 
+#: fixedfloat's cycle counters and engine choice are per process, not per
+#: thread: regions shade one at a time in a process (threads of a dask worker
+#: or a ThreadPoolExecutor wait here; use processes for parallel shading).
+_LOCK = threading.Lock()
+
+
 def shade_region(plan: FramePlan, job: RegionJob) -> RegionResult:
     """Shade one composed region (module doc) on ``plan.engine``."""
-    with ff.engine(plan.engine):
+    with _LOCK, ff.engine(plan.engine):
         return _Node(plan, job).shade()
