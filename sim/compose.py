@@ -75,23 +75,23 @@ class MapLayout:
         return ID_BYTES + sum(f.nbytes for f in self.fields)
 
 
-def _element_bytes(fmt, column: np.ndarray) -> np.ndarray:
-    """(n, fmt.nbytes) little-endian bytes of one element column."""
-    n = len(column)
+def _field_bytes(fmt, values: np.ndarray) -> np.ndarray:
+    """(n, count * fmt.nbytes) little-endian bytes of (n, count) values."""
+    n = len(values)
     if isinstance(fmt, FloatFormat):
         if fmt.width != 32 or fmt.nbytes != 4:
             raise NotImplementedError(f"transfer of {fmt} parameters (binary32 only)")
         # numpy's float64 -> float32 cast is IEEE round-to-nearest-even
-        return column.astype(np.float32).view(np.uint32).astype("<u4").view(np.uint8).reshape(n, 4)
-    raw = np.asarray(Fixed.from_float(column, fmt, rounding="half_even",
+        return np.ascontiguousarray(values, dtype="<f4").view(np.uint8).reshape(n, -1)
+    raw = np.asarray(Fixed.from_float(values.reshape(-1), fmt, rounding="half_even",
                                       overflow="saturate").raw).astype("<i8")
-    return raw.view(np.uint8).reshape(n, 8)[:, :fmt.nbytes]
+    return raw.view(np.uint8).reshape(n, -1, 8)[:, :, :fmt.nbytes].reshape(n, -1)
 
 
 def encode(layout: MapLayout, values: dict) -> np.ndarray:
     """The map payload of ``values`` (module doc)."""
     parts = []
-    n = None
+    n = 0
     for f in layout.fields:
         v = np.asarray(values[f.name], dtype=np.float64)
         v = v.reshape(len(v), -1)
@@ -99,10 +99,9 @@ def encode(layout: MapLayout, values: dict) -> np.ndarray:
             raise ValueError(f"map field {f.name}: {v.shape[1]} values per sample, expected "
                              f"{f.count}")
         n = len(v)
-        for i in range(f.count):
-            parts.append(_element_bytes(f.fmt, v[:, i]))
+        parts.append(_field_bytes(f.fmt, v))
     if not parts:
-        return np.zeros((0 if n is None else n, 0), dtype=np.uint8)
+        return np.zeros((n, 0), dtype=np.uint8)
     return np.concatenate(parts, axis=1)
 
 
@@ -134,6 +133,11 @@ def compose(transfers: list, layouts: dict, samples: int | None = None) -> Regio
     if not transfers:
         raise ValueError("compose needs at least one rendering node's transfer")
     first = transfers[0]
+    if len(transfers) == 1:                    # nothing to merge
+        total = ID_BYTES * (len(first.ids) if samples is None else samples)
+        total += sum((layouts[s].bytes - ID_BYTES) * len(lanes)
+                     for s, (lanes, _) in first.maps.items())
+        return RegionTransfer(first.ids, first.z, dict(first.maps), int(total))
     node = np.zeros(len(first.ids), dtype=np.int64)
     key, tie = first.key.copy(), first.tie.copy()
     for k, t in enumerate(transfers[1:], start=1):

@@ -47,9 +47,8 @@ class FrameBuffer:
         """Write region ``result.index``'s covered samples (``ids`` != 0)."""
         x0, y0 = region_origin(self.grid, result.index, self.rw, self.rh)
         block = self.samples[y0:y0 + self.rh, x0:x0 + self.rw]
-        covered = (np.asarray(ids) != 0).reshape(self.rh, self.rw)
-        colors = np.asarray(result.colors, dtype=np.float64).reshape(self.rh, self.rw, 3)
-        block[covered] = colors[covered]
+        covered = (np.asarray(ids) != 0).reshape(self.rh, self.rw, 1)
+        np.copyto(block, np.asarray(result.colors).reshape(self.rh, self.rw, 3), where=covered)
 
     def image(self) -> np.ndarray:
         g = self.grid

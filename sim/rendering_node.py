@@ -14,11 +14,13 @@ array of the parameter at the triangle's three vertices (already in eye
 space: transformation attributes are applied by the API when the vertex is
 given).
 
-``RenderingNode(k, geometry, layouts, grid, depth_func, clear_depth)``:
-``transfer(index)`` rasterises the node's triangles that touch region
-``index`` (sim.raster), interpolates every map field of each visible
-sample's instance (perspective-correct) and encodes it (sim.compose.encode):
-the ``NodeTransfer`` this node sends for the region.
+``RenderingNode(k, geometry, setup)``: ``transfer(index)`` rasterises the
+node's triangles of ``geometry`` into region ``index`` (sim.raster; give it
+the triangles that touch the region, ``bin_geometry`` and
+``Geometry.subset``), interpolates every map field of each visible sample's
+instance (perspective-correct) and encodes it (sim.compose.encode): the
+``NodeTransfer`` this node sends for the region.  ``render_region`` does it
+for every node.
 """
 from __future__ import annotations
 
@@ -27,8 +29,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .compose import NodeTransfer, encode
-from .raster import REGION_H, REGION_W, SampleGrid, Triangles, bin_regions, interpolate, \
-    rasterize_region
+from .raster import (REGION_H, REGION_W, SampleGrid, Triangles, bin_regions, interpolate,
+                     rasterize_region)
 
 _MASK = (1 << 64) - 1
 
@@ -55,32 +57,80 @@ class Geometry:
     node: np.ndarray              # (m,) rendering node
     params: dict = field(default_factory=dict)
 
+    def __len__(self) -> int:
+        return len(self.shader)
+
     @staticmethod
     def empty() -> "Geometry":
         z = np.zeros(0, dtype=np.int64)
         return Geometry(Triangles.empty(), z, z, z, {})
 
+    def subset(self, rows) -> "Geometry":
+        """The triangles ``rows`` (in that order), parameter tables cut down to them."""
+        rows = np.asarray(rows, dtype=np.int64)
+        t = self.tris
+        shader, local = self.shader[rows], self.local[rows]
+        new_local = np.zeros(len(rows), dtype=np.int64)
+        params = {}
+        for sid in np.unique(shader):
+            sid = int(sid)
+            mine = np.nonzero(shader == sid)[0]
+            new_local[mine] = np.arange(len(mine))
+            params[sid] = {n: a[local[mine]] for n, a in self.params[sid].items()}
+        return Geometry(Triangles(t.X[rows], t.Y[rows], t.Z[rows], t.inv_w[rows], t.seq[rows]),
+                        shader, new_local, self.node[rows], params)
+
+
+@dataclass(frozen=True)
+class RenderSetup:
+    """What every rendering node knows for a frame: the instances' transfer
+    maps (shader ID -> sim.compose.MapLayout), the sample grid, the number of
+    nodes, the depth test (sim.raster.depth_key) and the region size."""
+
+    layouts: dict
+    grid: SampleGrid
+    nodes: int = 1
+    depth_func: str = "LESS"
+    clear_depth: float = 1.0
+    rw: int = REGION_W
+    rh: int = REGION_H
+
+
+def bin_geometry(geometry: Geometry, setup: RenderSetup) -> dict:
+    """``{region index: rows of the triangles touching it}`` (all nodes)."""
+    return bin_regions(geometry.tris, setup.grid, setup.rw, setup.rh)
+
+
+def _interpolate(bary, tri, tables: dict, local) -> dict:
+    """Every sample's value of each parameter (``tables[name]``: (m_i, 3, k)),
+    all parameters in one ``sim.raster.interpolate`` (the same arithmetic per
+    element as one by one)."""
+    names = list(tables)
+    if not names:
+        return {}
+    packed = np.concatenate([tables[n] for n in names], axis=2)
+    values = interpolate(bary, packed[local[tri]])
+    out, col = {}, 0
+    for n in names:
+        k = tables[n].shape[2]
+        out[n] = values[:, col:col + k]
+        col += k
+    return out
+
 
 class RenderingNode:
-    """Node ``k``'s triangles (see module doc)."""
+    """Node ``k``'s share of ``geometry`` (see module doc)."""
 
-    def __init__(self, k: int, geometry: Geometry, layouts: dict, grid: SampleGrid,
-                 depth_func: str = "LESS", clear_depth: float = 1.0,
-                 rw: int = REGION_W, rh: int = REGION_H):
-        self.k, self.geometry, self.layouts, self.grid = k, geometry, layouts, grid
-        self.depth_func, self.clear_depth = depth_func, clear_depth
-        self.rw, self.rh = rw, rh
+    def __init__(self, k: int, geometry: Geometry, setup: RenderSetup):
+        self.k, self.geometry, self.setup = k, geometry, setup
         self.rows = np.nonzero(geometry.node == k)[0]
-        g = geometry.tris
-        mine = Triangles(g.X[self.rows], g.Y[self.rows], g.Z[self.rows], g.inv_w[self.rows],
-                         g.seq[self.rows])
-        self.bins = {r: self.rows[ix] for r, ix in bin_regions(mine, grid, rw, rh).items()}
 
     def transfer(self, index: int) -> NodeTransfer:
-        geo = self.geometry
-        rows = self.bins.get(index, np.zeros(0, dtype=np.int64))
-        frag = rasterize_region(geo.tris, rows, self.grid, index, self.depth_func,
-                                self.clear_depth, self.rw, self.rh)
+        """This node's version of region ``index`` (its triangles of
+        ``geometry`` that touch it: give it a region's subset)."""
+        geo, st = self.geometry, self.setup
+        frag = rasterize_region(geo.tris, self.rows, st.grid, index, st.depth_func,
+                                st.clear_depth, st.rw, st.rh)
         hit = frag.tri >= 0
         ids = np.zeros(len(frag.tri), dtype=np.uint16)
         ids[hit] = geo.shader[frag.tri[hit]]
@@ -88,10 +138,15 @@ class RenderingNode:
         for sid in np.unique(ids[hit]):
             sid = int(sid)
             lanes = np.nonzero(ids == sid)[0]
-            local = geo.local[frag.tri[lanes]]
-            bary = frag.bary[lanes]
-            layout = self.layouts[sid]
-            values = {f.name: interpolate(bary, geo.params[sid][f.name][local])
-                      for f in layout.fields}
+            tri, bary = frag.tri[lanes], frag.bary[lanes]
+            layout = st.layouts[sid]
+            values = _interpolate(bary, tri, {f.name: geo.params[sid][f.name]
+                                              for f in layout.fields}, geo.local)
             out.maps[sid] = (lanes, encode(layout, values))
         return out
+
+
+def render_region(geometry: Geometry, setup: RenderSetup, index: int) -> list:
+    """Every node's transfer of region ``index`` (``geometry``: the triangles
+    touching it, e.g. ``Geometry.subset`` of ``bin_geometry``'s rows)."""
+    return [RenderingNode(k, geometry, setup).transfer(index) for k in range(setup.nodes)]

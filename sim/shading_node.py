@@ -13,8 +13,9 @@ Pixel memory of one PE (256 bytes)
   that use it -- the transfer writes its map into the instance's fixed area,
   the composition network's I/O, no PE cycles (seed 6.2.1);
 * ``[240, 252)`` the surface position P, ``[252, 254)`` the compare
-  constant, ``[254, 256)`` the shader ID: the machine's own bytes, so every
-  surface and light must fit below 240 (``MemoryError`` names the bytes).
+  constant, ``[254, 256)`` the shader ID, and below 240 one *select flag*
+  byte per instance present: the machine's own bytes, so every surface and
+  light must fit below them (``MemoryError`` names the bytes).
 
 What a region costs (everything its array executes)
 ---------------------------------------------------
@@ -25,8 +26,10 @@ What a region costs (everything its array executes)
    with no PE cycles charged.  The array computes C Z + (A X + B Y + D) per
    component and, when w is not constant, 1/w and three products: binary32
    Broadcast / FloatBinary instructions, charged.
-2. *select* an instance: ``EnablePush``, the instance's shader ID broadcast
-   (2 bytes) and a 16-bit equality ``Compare`` with the transferred ID;
+2. *select flags*: once per region and instance, its shader ID broadcast
+   (2 bytes) and compared (16-bit equality, ``CompareTo``) with the
+   transferred ID into the instance's flag byte ("select" of that instance).
+   To *select* an instance: ``EnablePush``, ``EnableAnd`` of its flag;
    ``EnablePop`` after.  Every stream of an instance runs under it.
 3. *load*: under the instance's enable set, P (and I = P - E) moved into the
    instance's own slots, and its bound varying parameters broadcast there
@@ -77,7 +80,7 @@ MEMORY_BYTES = 256
 ID_ADDR = 254                  # the shader ID (2 bytes, seed 6.2.1)
 CONST_ADDR = 252               # the ID compare constant
 P_ADDR = 240                   # the surface position (3 x binary32), the lights' Ps
-MACHINE_BASE = P_ADDR          # surfaces and lights must stay below this
+MACHINE_BASE = P_ADDR          # surfaces and lights stay below this, less the select flags
 PRESHADE_BYTES = 24            # Z, w's linear term, a temporary (binary32 each) + slack
 ID_FMT = FixedFormat(16, 0, False)
 COMM_NAMES = ("L", "Cl", "Cla", "Cls")     # what a light hands to the surfaces
@@ -177,6 +180,7 @@ class RegionResult:
     cycles_unshared: int = 0
     unshared_lights: list = field(default_factory=list)
     transfer_bytes: int = 0
+    samples: dict = field(default_factory=dict)   # shader ID -> samples it covers
 
     @property
     def cycles(self) -> int:
@@ -236,6 +240,7 @@ class _Node:
         self.result = RegionResult(job.index, np.zeros((self.region.lanes, 3)),
                                    transfer_bytes=job.transfer_bytes)
         self.ids = sorted(int(s) for s in job.maps)
+        self.base = MACHINE_BASE - len(self.ids)      # below the select flags
         self.shaders = {sid: shader_for("surface", sid, plan.instances[sid].source,
                                         plan.instances[sid].variant) for sid in self.ids}
         self.lights = [(lt, shader_for("light", lt.light_id, lt.source, lt.variant))
@@ -250,9 +255,17 @@ class _Node:
         self.result.parts.append((kind, owner, res.total))
         return res.total
 
+    def flag(self, sid: int) -> int:
+        return MACHINE_BASE - 1 - self.ids.index(sid)
+
+    def select_flags(self) -> None:
+        for sid in self.ids:
+            self.run("select", sid, [isa.Broadcast(CONST_ADDR, ID_FMT, sid),
+                                     isa.CompareTo("eq", self.flag(sid), ID_ADDR, CONST_ADDR,
+                                                   ID_FMT, ID_FMT)])
+
     def select(self, sid: int) -> list:
-        return [isa.EnablePush(), isa.Broadcast(CONST_ADDR, ID_FMT, sid),
-                isa.Compare("eq", ID_ADDR, CONST_ADDR, ID_FMT, ID_FMT)]
+        return [isa.EnablePush(), isa.EnableAnd(self.flag(sid))]
 
     # -- the transfer (host writes, no cycles) --------------------------
     def transfer(self) -> None:
@@ -276,15 +289,16 @@ class _Node:
         top = 0
         for sid in self.ids:
             sh = self.shaders[sid]
-            if sh.allocation.used_bytes > MACHINE_BASE:
+            if sh.allocation.used_bytes > self.base:
                 raise MemoryError(
                     f"surface {sh.name} (shader ID {sid}) uses {sh.allocation.used_bytes} bytes "
-                    f"of pixel memory; the machine keeps the top {MEMORY_BYTES - MACHINE_BASE} "
-                    f"(P, shader ID, compare constant): at most {MACHINE_BASE}")
+                    f"of pixel memory; the machine keeps the top {MEMORY_BYTES - self.base} "
+                    f"(P, shader ID, compare constant, one select flag per instance in the "
+                    f"region): at most {self.base}")
             top = max(top, sh.allocation.fixed_bytes)
-        if top + PRESHADE_BYTES > MACHINE_BASE:
+        if top + PRESHADE_BYTES > self.base:
             raise MemoryError(f"no room for the pre-shade's {PRESHADE_BYTES} bytes above the "
-                              f"fixed areas ({top} bytes) and below {MACHINE_BASE}")
+                              f"fixed areas ({top} bytes) and below {self.base}")
         return top
 
     # -- pre-shade ----------------------------------------------------
@@ -378,7 +392,7 @@ class _Node:
                 fixed_at[name] = top
                 top += 12
         need = top + light.allocation.peak
-        if need > MACHINE_BASE:
+        if need > self.base:
             return None, need
         base = top - light.allocation.fixed_bytes
         streams = light.streams(lu, False, base=base, ps_addr=P_ADDR, fixed_at=fixed_at)
@@ -433,7 +447,7 @@ class _Node:
                         f"light {light.name} (light ID {spec.light_id}) needs "
                         f"{light.allocation.peak} working bytes above surface {sh.name}'s "
                         f"high-water mark and communication slots: {fixed_at} of "
-                        f"{MACHINE_BASE} bytes")
+                        f"{self.base} bytes")
                 self.run("select", u, self.select(u))
                 self.run("light", spec.light_id, stream, light)
                 if "L" in slots:
@@ -451,6 +465,7 @@ class _Node:
         scratch = self.check_memory()
         self.transfer()
         self.preshade(scratch)
+        self.select_flags()
         self.segments, self.illum, self.items, self.explicit = {}, {}, {}, {}
         for sid in self.ids:
             sh, spec = self.shaders[sid], self.plan.instances[sid]

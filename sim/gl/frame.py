@@ -1,5 +1,5 @@
 """glFinish: the frame through rendering nodes, composition, shading nodes and
-the frame buffer; and the executors the shading runs on.
+the frame buffer; and the executors it runs on.
 
 ``render(ctx) -> Frame``:
 
@@ -10,20 +10,28 @@ the frame buffer; and the executors the shading runs on.
    viewport of the last primitive drawn -- one per frame, as the shading nodes
    rebuild P from depth with one inverse projection: draw a frame with one
    projection for the surface positions to be right;
-2. region by region, in index order: every rendering node's transfer
-   (sim.rendering_node), merged (sim.compose), and handed to the executor
-   (``sim.shading_node.shade_region``); at most ``2 x workers + 2`` regions
-   are in flight, so transfers are made while earlier regions shade;
-3. the results go into the frame buffer (sim.framebuffer) as they arrive.
+2. the triangles binned to the regions they touch (the host's share of the
+   rendering nodes' work; the per-vertex set-up was done at glEnd);
+3. region by region, in index order, a task (``region_task``) for the
+   executor: every rendering node's transfer of the region (sim.rendering_node),
+   their merge (sim.compose) and the shading (sim.shading_node) -- the
+   simulation of the three stages for one region runs in one worker, so all of
+   it runs in parallel; at most ``2 x workers + 2`` regions are in flight;
+4. the results go into the frame buffer (sim.framebuffer) as they arrive.
+
+``Frame.timings`` adds up, over the regions, the wall-clock seconds of each
+stage of the simulation (raster = binning + rasterisation and interpolation,
+composition, shading, transport = pickling and the executor's round trip,
+frame buffer) and the frame's ``wall_s``; with several workers the stage
+sums exceed the wall time.
 
 Executors (``executor=`` of ``sim.gl.Context``): ``None`` -- a process pool the
 context starts on first use (``workers`` processes, default the CPU count)
 and keeps for later frames; any ``concurrent.futures.Executor``; a
 ``dask.distributed.Client`` (its ``get_executor()``); or ``InlineExecutor()``
-(this process, no pool).  The plan and each region are pickled by us once
-(``transport`` in ``Frame.timings``), and a worker keeps the last plans it
-saw, so a frame's plan is unpickled once per worker.  The image and every
-cycle count do not depend on the executor or its number of workers.
+(this process, no pool).  The frame's plan is pickled once and unpickled once
+per worker (kept by digest).  The image and every cycle count do not depend
+on the executor or its number of workers.
 """
 from __future__ import annotations
 
@@ -39,7 +47,7 @@ import numpy as np
 from ..compose import ID_BYTES, SEED_BUDGET, budget_bytes_per_sample, compose
 from ..framebuffer import Frame, FrameBuffer, RegionRecord
 from ..raster import Triangles, region_samples
-from ..rendering_node import Geometry, RenderingNode
+from ..rendering_node import Geometry, RenderSetup, bin_geometry, render_region
 from ..shading_node import FramePlan, InstanceSpec, LightSpec, PreShade, RegionJob, \
     shade_region
 from . import hostmath as hm
@@ -74,24 +82,41 @@ def as_executor(executor):
 _PLANS: dict = {}
 
 
-def _shade_blob(plan_digest: str, plan_blob: bytes, job_blob: bytes) -> tuple:
-    """Worker entry: unpickle (plan cached by digest), shade, pickle the result;
-    returns (result bytes, seconds spent pickling them)."""
+def region_task(setup: RenderSetup, plan: FramePlan, index: int, geometry: Geometry) -> tuple:
+    """One region through the machine: every rendering node's transfer
+    (sim.rendering_node), their composition (sim.compose), one shading node
+    (sim.shading_node).  Returns (RegionResult, ids per lane, seconds by stage)."""
     t0 = time.perf_counter()
-    plan = _PLANS.get(plan_digest)
-    if plan is None:
-        plan = pickle.loads(plan_blob)
+    transfers = render_region(geometry, setup, index)
+    t1 = time.perf_counter()
+    region = compose(transfers, setup.layouts,
+                     region_samples(setup.grid, index, setup.rw, setup.rh))
+    t2 = time.perf_counter()
+    job = RegionJob(index, region.ids, region.z, region.maps, region.bytes)
+    result = shade_region(plan, job)
+    t3 = time.perf_counter()
+    result.samples = {s: len(lanes) for s, (lanes, _) in region.maps.items()}
+    return result, region.ids, {"raster_s": t1 - t0, "composition_s": t2 - t1,
+                                "shading_s": t3 - t2}
+
+
+def _region_blob(digest: str, plan_blob: bytes, task_blob: bytes) -> tuple:
+    """Worker entry: unpickle (the frame's plan once per worker, by digest),
+    run ``region_task``, pickle the result; returns (bytes, seconds)."""
+    t0 = time.perf_counter()
+    plans = _PLANS.get(digest)
+    if plans is None:
+        plans = pickle.loads(plan_blob)
         if len(_PLANS) > 4:
             _PLANS.clear()
-        _PLANS[plan_digest] = plan
-    job = pickle.loads(job_blob)
+        _PLANS[digest] = plans
+    index, geometry = pickle.loads(task_blob)
     t1 = time.perf_counter()
-    result = shade_region(plan, job)
+    result, ids, stages = region_task(*plans, index, geometry)
     t2 = time.perf_counter()
     result.colors = result.colors.astype(np.float32)   # binary32 values: exact
-    result.timings = {"unpickle_s": t1 - t0, "shade_s": t2 - t1}
-    out = pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL)
-    return out, time.perf_counter() - t2
+    out = pickle.dumps((result, ids, stages), protocol=pickle.HIGHEST_PROTOCOL)
+    return out, (t1 - t0) + (time.perf_counter() - t2)
 
 
 # ---------------------------------------------------------------- the plan
@@ -198,34 +223,40 @@ def render(ctx) -> Frame:
     plan = frame_plan(ctx, shader_ids)
     layouts = {sid: ctx.instances[sid].layout for sid in shader_ids}
     grid = ctx.grid
-    nodes = [RenderingNode(k, geo, layouts, grid, depth_func, ctx.clear_depth, ctx.region_w,
-                           ctx.region_h) for k in range(ctx.render_nodes)]
+    setup = RenderSetup(layouts, grid, ctx.render_nodes, depth_func, ctx.clear_depth,
+                        ctx.region_w, ctx.region_h)
     t = time.perf_counter()
-    plan_blob = pickle.dumps(plan, protocol=pickle.HIGHEST_PROTOCOL)
+    bins = bin_geometry(geo, setup)
+    t_bin = time.perf_counter()
+    plan_blob = pickle.dumps((setup, plan), protocol=pickle.HIGHEST_PROTOCOL)
     digest = hashlib.sha256(plan_blob).hexdigest()
-    timings["transport_s"] += time.perf_counter() - t
+    timings["raster_s"] += t_bin - t
+    timings["transport_s"] += time.perf_counter() - t_bin
     timings["plan_s"] = t - t_start
     executor = ctx.shading_executor()
     window = 2 * ctx.workers + 2
     nx, ny = grid.region_counts(ctx.region_w, ctx.region_h)
     total = nx * ny
     fb = FrameBuffer(grid, ctx.clear_color, ctx.region_w, ctx.region_h)
-    records, ids_of, pending = {}, {}, {}
+    records, pending = {}, {}
     per_instance = {sid: 0 for sid in shader_ids}
     done = 0
+    empty = np.zeros(0, dtype=np.int64)
 
     def collect(futures):
         nonlocal done
         for fut in futures:
             index = pending.pop(fut)
             t0 = time.perf_counter()
-            blob, pickle_s = fut.result()
-            res = pickle.loads(blob)
-            timings["transport_s"] += (time.perf_counter() - t0 + res.timings["unpickle_s"]
-                                       + pickle_s)
-            timings["shading_s"] += res.timings["shade_s"]
+            blob, worker_s = fut.result()
+            res, ids, stages = pickle.loads(blob)
+            timings["transport_s"] += time.perf_counter() - t0 + worker_s
+            for k, v in stages.items():
+                timings[k] += v
             t0 = time.perf_counter()
-            fb.add(res, ids_of.pop(index))
+            fb.add(res, ids)
+            for sid, n in res.samples.items():
+                per_instance[sid] += n
             parts: dict = {}
             for kind, _, c in res.parts:
                 parts[kind] = parts.get(kind, 0) + c
@@ -241,23 +272,10 @@ def render(ctx) -> Frame:
 
     for index in range(total):
         t0 = time.perf_counter()
-        transfers = [n.transfer(index) for n in nodes]
-        t1 = time.perf_counter()
-        region = compose(transfers, layouts, region_samples(grid, index, ctx.region_w,
-                                                             ctx.region_h))
-        t2 = time.perf_counter()
-        for sid, (lanes, _) in region.maps.items():
-            per_instance[sid] += len(lanes)
-        job = RegionJob(index, region.ids,
-                        region.z, {s: (lanes.astype(np.uint16), p)
-                                   for s, (lanes, p) in region.maps.items()}, region.bytes)
-        job_blob = pickle.dumps(job, protocol=pickle.HIGHEST_PROTOCOL)
-        t3 = time.perf_counter()
-        timings["raster_s"] += t1 - t0
-        timings["composition_s"] += t2 - t1
-        timings["transport_s"] += t3 - t2
-        ids_of[index] = region.ids
-        pending[executor.submit(_shade_blob, digest, plan_blob, job_blob)] = index
+        task_blob = pickle.dumps((index, geo.subset(bins.get(index, empty))),
+                                 protocol=pickle.HIGHEST_PROTOCOL)
+        timings["transport_s"] += time.perf_counter() - t0
+        pending[executor.submit(_region_blob, digest, plan_blob, task_blob)] = index
         if len(pending) >= window:
             finished, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
             collect(finished)
