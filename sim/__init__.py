@@ -10,6 +10,11 @@ Modules: ``sim.memory`` (Region: pixel memory, enable flags, host and
 texture memory), ``sim.isa`` (the instruction set), ``sim.execute`` (run a
 stream, count cycles), ``sim.vector`` (vector builtins and light models as
 Float compositions), ``sim.externals`` (Python callables linked by name).
+
+The machine around the array (import them by name; ``sim`` does not load
+them): ``sim.gl`` (the OpenGL-style API), ``sim.raster``,
+``sim.rendering_node``, ``sim.compose``, ``sim.shading_node``,
+``sim.framebuffer``.
 """
 
 from . import externals, isa

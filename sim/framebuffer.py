@@ -37,30 +37,40 @@ from .raster import REGION_H, REGION_W, SampleGrid, region_origin
 class FrameBuffer:
     def __init__(self, grid: SampleGrid, clear_color=(0.0, 0.0, 0.0), rw: int = REGION_W,
                  rh: int = REGION_H):
+        if rw % grid.n or rh % grid.n:
+            raise ValueError(f"a {rw}x{rh} region does not hold whole pixels of "
+                             f"{grid.n}x{grid.n} samples")
         self.grid, self.rw, self.rh = grid, rw, rh
+        self.clear = np.asarray(clear_color, dtype=np.float64)[:3]
         nx, ny = grid.region_counts(rw, rh)
-        # samples, row 0 at the top, padded to whole regions
-        self.samples = np.empty((ny * rh, nx * rw, 3), dtype=np.float64)
-        self.samples[...] = np.asarray(clear_color, dtype=np.float64)[:3]
+        # pixels, row 0 at the top, padded to whole regions
+        self.pixels = np.zeros((ny * rh // grid.n, nx * rw // grid.n, 3), dtype=np.uint8)
+        self.pixels[...] = self.quantize(self.clear[None, None, :])
+
+    @staticmethod
+    def quantize(c: np.ndarray) -> np.ndarray:
+        return np.rint(np.clip(c, 0.0, 1.0) * 255.0).astype(np.uint8)
 
     def add(self, result, ids) -> None:
-        """Write region ``result.index``'s covered samples (``ids`` != 0)."""
+        """Blend region ``result.index``'s samples into its pixels (covered
+        samples, ``ids`` != 0, have their colour, the rest the clear colour)."""
+        n = self.grid.n
         x0, y0 = region_origin(self.grid, result.index, self.rw, self.rh)
-        block = self.samples[y0:y0 + self.rh, x0:x0 + self.rw]
+        block = np.empty((self.rh, self.rw, 3))
+        block[...] = self.clear
         covered = (np.asarray(ids) != 0).reshape(self.rh, self.rw, 1)
         np.copyto(block, np.asarray(result.colors).reshape(self.rh, self.rw, 3), where=covered)
-
-    def image(self) -> np.ndarray:
-        g = self.grid
-        n = g.n
-        s = np.clip(self.samples[:g.rows, :g.columns], 0.0, 1.0)
+        block = np.clip(block, 0.0, 1.0)
         acc = None
         for j in range(n):
             for i in range(n):
-                part = s[j::n, i::n]
+                part = block[j::n, i::n]
                 acc = part.copy() if acc is None else acc + part
-        pixel = acc / float(n * n)
-        return np.rint(pixel * 255.0).astype(np.uint8)
+        self.pixels[y0 // n:(y0 + self.rh) // n, x0 // n:(x0 + self.rw) // n] = \
+            np.rint(acc / float(n * n) * 255.0).astype(np.uint8)
+
+    def image(self) -> np.ndarray:
+        return self.pixels[:self.grid.height, :self.grid.width].copy()
 
 
 def write_png(path, image: np.ndarray) -> None:

@@ -82,6 +82,9 @@ class Context(TransformState, VertexState, ShadingState):
         self.samples, self.render_nodes, self.shading_nodes = samples, render_nodes, shading_nodes
         self.engine, self.variant = engine, variant
         self.region_w, self.region_h = (int(x) for x in region)
+        if self.region_w % self.grid.n or self.region_h % self.grid.n:
+            raise GLError("Context", region, f"a region must hold whole pixels of "
+                          f"{self.grid.n}x{self.grid.n} samples")
         self.node_seed, self.progress = node_seed, progress
         from .frame import as_executor, default_workers
         self._executor = as_executor(executor)
@@ -124,26 +127,23 @@ class Context(TransformState, VertexState, ShadingState):
     def enabled(self, cap) -> bool:
         return cap in self.capabilities
 
-    def glEnable(self, cap) -> None:
-        self._outside_begin("glEnable")
+    def _capability(self, call: str, cap, on: bool) -> None:
+        self._outside_begin(call)
         if cap in self.lights:
-            self.lights[cap].enabled = True
+            self.lights[cap].enabled = on
         elif cap in CAPABILITIES:
-            self.capabilities.add(cap)
+            (self.capabilities.add if on else self.capabilities.discard)(cap)
         else:
-            raise GLError("glEnable", cap, "is neither a capability the machine models "
+            raise GLError(call, cap, "is neither a capability the machine models "
                           "(GL_DEPTH_TEST, GL_LIGHTING, GL_CULL_FACE, GL_COLOR_MATERIAL, "
                           "GL_NORMALIZE, GL_TEXTURE_2D) nor a light ID")
 
+    def glEnable(self, cap) -> None:
+        """Enable a capability or a light (GL_LIGHTi or a glNewLightEXT ID)."""
+        self._capability("glEnable", cap, True)
+
     def glDisable(self, cap) -> None:
-        self._outside_begin("glDisable")
-        if cap in self.lights:
-            self.lights[cap].enabled = False
-        elif cap in CAPABILITIES:
-            self.capabilities.discard(cap)
-        else:
-            raise GLError("glDisable", cap, "is neither a capability the machine models nor "
-                          "a light ID")
+        self._capability("glDisable", cap, False)
 
     def glIsEnabled(self, cap) -> bool:
         if cap in self.lights:

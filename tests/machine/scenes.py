@@ -12,6 +12,16 @@ def camera(fovy=40.0, eye=(0.3, 0.2, 3.0)):
     gluLookAt(*eye, 0, 0, 0, 0, 1, 0)
 
 
+def ortho():
+    """A new frame seen through glOrtho(-1, 1, -1, 1, -1, 1), identity modelview."""
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
+    glMatrixMode(GL_PROJECTION)
+    glLoadIdentity()
+    glOrtho(-1, 1, -1, 1, -1, 1)
+    glMatrixMode(GL_MODELVIEW)
+    glLoadIdentity()
+
+
 def quad(x0, y0, x1, y1, z=0.0, st=((0, 0), (1, 1))):
     (s0, t0), (s1, t1) = st
     glBegin(GL_QUADS)

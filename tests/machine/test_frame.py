@@ -87,12 +87,7 @@ def test_bandwidth_from_transfer_map_sizes():
     #   pf_brick.pf declares s, t (unsigned fixed<16,16>: 2 bytes each), N, I,
     #       Cs, Os (float[3]): 2 + 2 + 2 + 12 + 12 + 12 = 42 bytes
     def scene():
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
-        glMatrixMode(GL_PROJECTION)
-        glLoadIdentity()
-        glOrtho(-1, 1, -1, 1, -1, 1)
-        glMatrixMode(GL_MODELVIEW)
-        glLoadIdentity()
+        scenes.ortho()
         glLoadExtensionCodeEXT("brick.pf")
         glLoadExtensionCodeEXT("pf_brick.pf")
         a = glNewShaderEXT("brick")
@@ -213,3 +208,37 @@ def test_opengl_shader_follows_the_lighting_equation():
             assert np.abs(got - ref).max() <= 1.5 / 255, (px, py, got, ref)
             checked += 1
     assert checked > 15
+
+
+def test_texture_memory_reaches_the_shader():
+    # a 2x2 RGB texture (GL_UNSIGNED_BYTE) on constant-lit painted plastic:
+    # Ka = 1, Kd = Ks = 0 and an ambient light of intensity 1, so the colour
+    # is Cs * texel exactly: each quadrant of the quad shows one texel
+    texels = np.array([[[255, 0, 0], [0, 255, 0]], [[0, 0, 255], [255, 255, 255]]], np.uint8)
+
+    def scene():
+        scenes.ortho()
+        tex = glGenTextures(1)
+        glBindTexture(GL_TEXTURE_2D, tex)
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, 2, 2, 0, GL_RGB, GL_UNSIGNED_BYTE,
+                     texels.tobytes())
+        glLoadExtensionCodeEXT("paintedplastic.pf")
+        glLoadExtensionCodeEXT("ambientlight.pf")
+        sid = glNewShaderEXT("paintedplastic")
+        glBoundMaterialEXT(GL_FRONT, "texturename", tex)
+        glBoundMaterialEXT(GL_FRONT, "Kd", 0.0)
+        glBoundMaterialEXT(GL_FRONT, "Ks", 0.0)
+        glEndShaderEXT()
+        amb = glNewLightEXT("ambientlight")
+        glEnable(amb)
+        glShaderEXT(sid)
+        glColor3f(1, 1, 1)
+        glNormal3f(0, 0, 1)
+        scenes.quad(-1, -1, 1, 1)
+
+    frame = render(scene, 16, 16, samples=1, region=(16, 16))
+    assert frame.bandwidth["bound_bytes_per_frame"] == 1 + 4 + 4    # "1", Kd, Ks
+    img = frame.image
+    # texture row 0 is t = 0, the bottom of the quad; image row 0 is the top
+    assert (img[12, 3] == [255, 0, 0]).all() and (img[12, 12] == [0, 255, 0]).all()
+    assert (img[3, 3] == [0, 0, 255]).all() and (img[3, 12] == [255, 255, 255]).all()

@@ -18,15 +18,6 @@ MACHINE_PARTS = ("pre-shade", "select", "load", "comm")
 STREAM_PARTS = ("pre_illum", "illum", "post_illum", "light")
 
 
-def _ortho():
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
-    glMatrixMode(GL_PROJECTION)
-    glLoadIdentity()
-    glOrtho(-1, 1, -1, 1, -1, 1)
-    glMatrixMode(GL_MODELVIEW)
-    glLoadIdentity()
-
-
 def _frame(scene, width=16, height=8, region=(16, 8), **kw):
     ctx = gl.Context(width, height, executor=kw.pop("executor", gl.InlineExecutor()),
                      region=region, **kw)
@@ -51,7 +42,7 @@ RM_LIGHTS = [("ambientlight", {"intensity": 0.2}),
 
 def test_one_instance_region_costs_shader_run():
     def scene():
-        _ortho()
+        scenes.ortho()
         glLoadExtensionCodeEXT("brick.pf")
         brick = glNewShaderEXT("brick")
         glEndShaderEXT()
@@ -71,7 +62,7 @@ def test_one_instance_region_costs_shader_run():
 
 def test_opengl_shader_with_opengl_lights_costs_shader_run():
     def scene():
-        _ortho()
+        scenes.ortho()
         glEnable(GL_LIGHTING)
         glEnable(GL_LIGHT0)
         glLightfv(GL_LIGHT1, GL_POSITION, (1, 2, 3, 1))
@@ -89,7 +80,7 @@ def test_opengl_shader_with_opengl_lights_costs_shader_run():
 
 
 def _three_surfaces():
-    _ortho()
+    scenes.ortho()
     for f in ("brick.pf", "matte.pf", "pf_plastic.pf"):
         glLoadExtensionCodeEXT(f)
     ids = []
@@ -126,7 +117,7 @@ def test_lights_run_once_per_region_for_three_surfaces():
 
 def test_bound_varying_parameter_is_loaded_not_sent():
     def scene():
-        _ortho()
+        scenes.ortho()
         glLoadExtensionCodeEXT("opengl.pf")
         inst = glNewShaderEXT("opengl")
         glShaderParameterBindingEXT(GL_DIFFUSE, GL_BOUND_MATERIAL_EXT)
