@@ -200,6 +200,12 @@ _COMPILED: dict = {}
 _SHADERS: dict = {}
 
 
+def remember_compiled(src: ShaderSource, compiled) -> None:
+    """Record a function the host compiled, so that shading nodes forked from
+    this process (the default process pool) do not compile it again."""
+    _COMPILED.setdefault(src.digest, compiled)
+
+
 def compiled_shader(src: ShaderSource):
     """The compiled function (cached per process by source digest)."""
     key = src.digest

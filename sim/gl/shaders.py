@@ -41,7 +41,7 @@ from pfman import codegen
 from pfman.types import STRING
 
 from ..compose import MapField, MapLayout
-from ..shading_node import COMM_NAMES, ShaderSource
+from ..shading_node import COMM_NAMES, ShaderSource, remember_compiled
 from .constants import GL_BOUND_MATERIAL_EXT, GL_MATERIAL_EXT
 from .errors import GLError
 
@@ -108,8 +108,9 @@ def load_functions(text: str, filename: str) -> list:
         program = compiled.check.program
         sdef = next(s for s in program.shaders if s.name == sh.name)
         read = {k for k, g in sdef.globals_used.items() if g.read}
-        out.append(Function(sh.name, compiled.kind, ShaderSource(text, filename, sh.name),
-                            compiled, _params(compiled), read))
+        src = ShaderSource(text, filename, sh.name)
+        remember_compiled(src, compiled)
+        out.append(Function(sh.name, compiled.kind, src, compiled, _params(compiled), read))
     return out
 
 

@@ -182,3 +182,27 @@ def test_shading_nodes_frame_time():
     per_node = [sum(r.us for r in frame.regions if r.index % 3 == k) for k in range(3)]
     assert [r.node for r in frame.regions] == [r.index % 3 for r in frame.regions]
     assert frame.frame_us == max(per_node) and frame.fps == pytest.approx(1e6 / max(per_node))
+
+
+def test_streams_stay_cached_across_frames_until_a_uniform_changes():
+    from sim import shading_node
+    ctx = gl.Context(16, 8, executor=gl.InlineExecutor(), region=(16, 8))
+    scenes.ortho()
+    glLoadExtensionCodeEXT("brick.pf")
+    sid = glNewShaderEXT("brick")
+    glEndShaderEXT()
+    scenes.renderman_lights()
+    glShaderEXT(sid)
+    scenes.quad(-1, -1, 1, 1)
+    first = glFinish()
+    shader = next(s for (role, ident, _, _), s in shading_node._SHADERS.items()
+                  if role == "surface" and ident == sid and s.name == "brick")
+    generations = shader.generations
+    again = glFinish()                                # the same primitives, a new frame
+    assert shader.generations == generations
+    assert (again.image == first.image).all()
+    glBoundMaterialEXT(GL_FRONT, "Kd", 0.3)           # a uniform changes: regenerate
+    darker = glFinish()
+    assert shader.generations > generations
+    assert darker.image.sum() < first.image.sum()
+    ctx.close()

@@ -448,6 +448,54 @@ def surface_woodplanks(params, g, lights, noise=None):
     return {"Ci": Ci, "Oi": g["Os"]}
 
 
+# ------------------------------------------------------------------ OpenGL (three light colours)
+# From OpenGL 1.1's lighting equation (section 2.13.1 of its specification):
+# infinite viewer (V = +z), one-sided, normalised N.  Cla / Cls are the light's
+# ambient and specular colours, already multiplied by attenuation and spot.
+
+def light_opengl_light(params, Ps):
+    p = _p({"gl_ambient": (0.0,) * 3, "gl_diffuse": (0.0,) * 3, "gl_specular": (0.0,) * 3,
+            "gl_position": (0.0, 0.0, 1.0, 0.0), "gl_spot_direction": (0.0, 0.0, -1.0),
+            "gl_spot_exponent": 0.0, "gl_spot_cos_cutoff": -1.0,
+            "gl_constant_attenuation": 1.0, "gl_linear_attenuation": 0.0,
+            "gl_quadratic_attenuation": 0.0}, params)
+    n = len(Ps)
+    pos = np.asarray(p["gl_position"], float)
+    if pos[3] == 0:
+        L, att = np.tile(-pos[:3], (n, 1)), np.ones(n)
+    else:
+        L = Ps - pos[:3] / pos[3]
+        d = length(L)
+        att = 1 / (p["gl_constant_attenuation"] + p["gl_linear_attenuation"] * d
+                   + p["gl_quadratic_attenuation"] * d * d)
+        if p["gl_spot_cos_cutoff"] > -1:
+            c = dot(normalize(L), normalize(np.asarray(p["gl_spot_direction"], float)))
+            att = np.where(c < p["gl_spot_cos_cutoff"], 0.0,
+                           att * np.maximum(c, 1e-30) ** p["gl_spot_exponent"])
+    a = att[:, None]
+    return {"Cl": a * col(p["gl_diffuse"], n), "Cla": a * col(p["gl_ambient"], n),
+            "Cls": a * col(p["gl_specular"], n), "L": L, "ambient": False}
+
+
+def surface_opengl(params, g, lights):
+    p = _p({"gl_ambient": (0.2,) * 3, "gl_diffuse": (0.8,) * 3, "gl_specular": (0.0,) * 3,
+            "gl_emission": (0.0,) * 3, "gl_shininess": 0.0,
+            "gl_light_model_ambient": (0.2,) * 3}, params)
+    N = normalize(g["N"])
+    n = len(N)
+    amb, dif, spe = (col(p[k], n) for k in ("gl_ambient", "gl_diffuse", "gl_specular"))
+    Ci = col(p["gl_emission"], n) + col(p["gl_light_model_ambient"], n) * amb
+    for li in lights:
+        Ln = normalize(-li["L"])
+        d = dot(N, Ln)
+        h = np.maximum(dot(N, normalize(Ln + np.array([0.0, 0.0, 1.0]))), 1e-30)
+        lit = (d > 0)[:, None]
+        Ci = Ci + li["Cla"] * amb + np.where(
+            lit, d[:, None] * li["Cl"] * dif + (h ** p["gl_shininess"])[:, None] * li["Cls"] * spe,
+            0.0)
+    return {"Ci": Ci, "Oi": np.ones((n, 3))}
+
+
 SURFACES = {name[len("surface_"):]: fn for name, fn in globals().items()
             if name.startswith("surface_")}
 LIGHT_FNS = {name[len("light_"):]: fn for name, fn in globals().items()

@@ -114,7 +114,34 @@ def test_corpus_surface_matches_oracle(name):
 def test_every_corpus_shader_is_covered():
     names = {p.stem for p in CORPUS.glob("*.pf")}
     lights = set(O.LIGHT_FNS)
-    assert names == set(SURFACES) | lights | {"mandelbrot_fixed"}
+    assert names == set(SURFACES) | lights | {"mandelbrot_fixed", "opengl"}
+
+
+#: The OpenGL shader runs with OpenGL lights (three colours): a directional
+#: light and a positional spotlight with attenuation, in front of the plane.
+GL_LIGHTS = [("opengl_light", {"gl_diffuse": (1.0, 0.9, 0.8), "gl_specular": (1.0, 1.0, 1.0),
+                               "gl_ambient": (0.1, 0.1, 0.1), "gl_position": (0.3, 0.2, -1.0, 0.0)}),
+             ("opengl_light", {"gl_diffuse": (0.6, 0.6, 1.0), "gl_specular": (0.5, 0.5, 0.5),
+                               "gl_position": (0.5, 0.5, 0.0, 1.0),
+                               "gl_spot_direction": (0.0, 0.0, 1.0), "gl_spot_exponent": 2.0,
+                               "gl_spot_cos_cutoff": 0.8, "gl_quadratic_attenuation": 0.1})]
+
+
+def test_opengl_shader_matches_oracle():
+    params = {"gl_specular": (0.5, 0.5, 0.5), "gl_shininess": 10.0,
+              "gl_emission": (0.05, 0.0, 0.0)}
+    g = S.surface_inputs()
+    # varying material parameters travel as inputs (the rendering nodes' map)
+    res = shader("opengl").run(Region(S.WIDTH, S.HEIGHT), {},
+                               [(shader(n), u) for n, u in GL_LIGHTS],
+                               inputs={**{k: g[k] for k in ("P", "N")},
+                                       **{k: np.tile(v, (len(g["s"]), 1)) if np.ndim(v)
+                                          else np.full(len(g["s"]), v)
+                                          for k, v in params.items()}})
+    want = O.surface_opengl(params, g, O.evaluate_lights(GL_LIGHTS, g["P"]))
+    assert close(res.outputs["Ci"], want["Ci"]).all()
+    lit = O.evaluate_lights(GL_LIGHTS, g["P"])[1]["Cl"][:, 0]
+    assert 0 < (lit > 0).mean() < 1                    # the spot cone cuts the plane
 
 
 @pytest.mark.parametrize("light", [S.SPOT, ("pf_pointlight", {"intensity": 12.0,
