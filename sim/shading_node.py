@@ -40,16 +40,20 @@ What a region costs (everything its array executes)
    runs **once** and every instance whose illum stream uses it runs that
    stream.  (A surface with two illuminance statements -- pf_plastic's
    explicit loop and its ambient() -- makes a second phase, in which the
-   lights run again: once per phase, not once per surface.)  The light works above the retained high-water mark of the
-   greediest instance present, writing its L, Cl (and an OpenGL light's Cla,
-   Cls) into a communication area just above that mark; L is negated there
+   lights run again: once per phase, not once per surface.)  The light runs
+   with every PE enabled, above the retained high-water mark of the greediest
+   instance present, writing its L, Cl (and an OpenGL light's Cla, Cls) into
+   a communication area just above that mark; L is negated there
    (surface to light, three float negations, charged to the light); each user
    then copies what it reads into its own slots (Moves under its enable set,
    "comm") and runs its illum stream.  When only one instance uses a light in
    the region, the light runs under that instance's enable set directly in
    its slots, as ``Shader.run`` does (no copies).  If the shared area does not
    fit below the machine's bytes, that light runs once per user instead
-   (recorded in ``RegionResult.unshared_lights``).  Explicit ``illuminance``
+   (recorded in ``RegionResult.unshared_lights``).  (PixelFlow's compiler
+   reserved one communication area in every shader's memory map, seed 6.3;
+   ours gives each surface its own L and Cl slots, so the machine finds a
+   common area at run time and copies from it.)  Explicit ``illuminance``
    streams skip ambient lights (RenderMan).
 5. The final post-illum segments; Ci is read back from each instance's slot.
 

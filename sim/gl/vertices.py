@@ -27,6 +27,10 @@ shader computes in (pfman's transform calls are identities):
   parameter's default, transformed by its attribute (point: the modelview,
   vector: its 3x3, normal: the inverse transpose, texture: the texture
   matrix on (x, y, 0, 1)).
+
+P and I are not among them: the shading nodes rebuild the surface position
+from the depth every sample carries anyway (seed 6.1.5.2), so they cost no
+composition bandwidth (sim.shading_node, "pre-shade").
 """
 from __future__ import annotations
 

@@ -206,3 +206,28 @@ def test_streams_stay_cached_across_frames_until_a_uniform_changes():
     assert shader.generations > generations
     assert darker.image.sum() < first.image.sum()
     ctx.close()
+
+
+def test_light_runs_per_surface_when_the_shared_area_does_not_fit():
+    # two instances of the OpenGL shader (212 bytes each): its retained
+    # high-water mark, a 48-byte communication area (L, Cl, Cla, Cls) and the
+    # light's working area do not fit below the machine's bytes together
+    def scene():
+        scenes.ortho()
+        glEnable(GL_LIGHT0)
+        ids = []
+        for colour in ((1.0, 0.0, 0.0, 1.0), (0.0, 0.0, 1.0, 1.0)):
+            ids.append(glNewShaderEXT("opengl"))
+            glBoundMaterialEXT(GL_FRONT, GL_DIFFUSE, colour)
+            glEndShaderEXT()
+        glNormal3f(0, 0, 1)
+        for k, sid in enumerate(ids):
+            glShaderEXT(sid)
+            scenes.quad(-1 + k, -1, k, 1)
+
+    frame = _frame(scene)
+    rec = frame.regions[0]
+    assert [lid for lid, _ in rec.unshared_lights] == [GL_LIGHT0]
+    assert rec.cycles == rec.cycles_unshared
+    left, right = frame.image[4, 2], frame.image[4, 13]
+    assert left[0] > 150 > left[2] and right[2] > 150 > right[0]
