@@ -279,19 +279,28 @@ class _Node:
 
     # -- the transfer (host writes, no cycles) --------------------------
     def transfer(self) -> None:
-        mem = self.region.mem
-        ids = np.asarray(self.job.ids, dtype="<u2")
-        mem[ID_ADDR:ID_ADDR + 2] = ids.view(np.uint8).reshape(-1, 2).T
+        """The composition network's writes: the shader ID and each instance's
+        map into its fixed-area slots, on its lanes (host writes, no cycles).
+        Elements of 1, 2, 4 or 8 bytes go in as words (``Region.store_word``,
+        merged with what other instances' lanes hold at that address)."""
+        reg = self.region
+        reg.store_word(ID_ADDR, np.asarray(self.job.ids, dtype=np.uint16), 2, masked=False)
         for sid in self.ids:
             lanes, payload = self.job.maps[sid]
-            shader = self.shaders[sid]
-            slots = fixed_slots(shader)
-            layout = self.plan.instances[sid].layout
+            slots = fixed_slots(self.shaders[sid])
             col = 0
-            for f in layout.fields:
+            for f in self.plan.instances[sid].layout.fields:
                 at, _ = slots[f.name]
-                mem[at:at + f.nbytes, lanes] = payload[:, col:col + f.nbytes].T
-                col += f.nbytes
+                nb = f.fmt.nbytes
+                for i in range(f.count):
+                    part = np.ascontiguousarray(payload[:, col:col + nb])
+                    if nb in (1, 2, 4, 8):
+                        word = reg.word(at + i * nb, nb)
+                        word[lanes] = part.view(f"<u{nb}").reshape(-1)
+                        reg.store_word(at + i * nb, word, nb, masked=False)
+                    else:
+                        reg.mem[at + i * nb:at + (i + 1) * nb, lanes] = part.T
+                    col += nb
 
     def check_memory(self) -> int:
         """The pre-shade scratch address; MemoryError if anything overlaps

@@ -1,7 +1,6 @@
 """Each bad API call raises at once, naming the call and the bad argument, and
 changes nothing: what was drawn before it is kept (the frame rendered after
 the error equals the frame rendered without it)."""
-import numpy as np
 import pytest
 
 import sim.gl as gl

@@ -3,7 +3,6 @@ sharing of seed 6.1.5.1, and determinism across executors, worker counts and
 engines."""
 import concurrent.futures as cf
 
-import numpy as np
 import pytest
 
 import pfman
