@@ -2,7 +2,9 @@
 brick.pf with an ambient and a point light) at 640x512 and at 1280x1024 with 4
 samples per pixel, on the fast engine with the default process pool (one
 worker per CPU), beside ``bench_brick``'s time for one 128x64 region of the
-same shader measured in the same run (``Shader.run``).
+same shader measured in the same run (``Shader.run``: bench_brick's best
+run, and the mean of 15 runs on fresh regions, comparable with the frame's
+stage sums, which are means over its regions).
 
 Targets (issue 13; measured, never asserted): 640x512 in at most 3 s of wall
 time, worker start-up included (a new context and pool per run: from
@@ -51,17 +53,40 @@ def command_once(size: str, samples: int) -> float:
         return time.perf_counter() - t0
 
 
+def region_mean_ms(repeat: int = 15) -> float:
+    """bench_brick's region (Shader.run, fast engine) as a mean of ``repeat``
+    runs on fresh regions -- the frame's stage sums are means too, while
+    bench_brick reports the best run."""
+    import fixedfloat as ff
+    from pfman.compile_cli import compile_file
+    from pfman.runtime import Shader
+    from reports.table1 import CORPUS, LIGHTS
+    from sim import Region
+    from . import bench_brick
+    g = bench_brick._scene()
+    surf = Shader(compile_file(str(CORPUS / "brick.pf")))
+    lights = [(Shader(compile_file(str(CORPUS / f"{n}.pf"))), u) for n, u in LIGHTS]
+    with ff.engine("fast"):
+        surf.run(Region(128, 64), {}, lights, g)
+        t0 = time.perf_counter()
+        for _ in range(repeat):
+            surf.run(Region(128, 64), {}, lights, g)
+    return (time.perf_counter() - t0) / repeat * 1000
+
+
 def run() -> dict:
     from . import bench_brick
     load_before = os.getloadavg()
     region = bench_brick.run()
     per_region_ms = region["ours_us"] / 1000
+    mean_ms = region_mean_ms()
     small = [frame_once(640, 512, 1) for _ in range(3)]
     cmd = [command_once("640x512", 1) for _ in range(2)]
     big = frame_once(1280, 1024, 4)
     return {
         "scene": "scenes/brick_wall.py", "engine": "fast", "workers": os.cpu_count(),
         "bench_brick_region_ms": round(per_region_ms, 2),
+        "bench_brick_region_mean_ms": round(mean_ms, 2),
         "640x512": {
             "regions": small[0]["regions"], "regions_shaded": small[0]["regions_shaded"],
             "frame_us_4_shading_nodes": small[0]["frame_us_4_shading_nodes"],
@@ -70,6 +95,8 @@ def run() -> dict:
                         "command_s": [round(c, 3) for c in cmd],
                         "regions_x_bench_brick_s": round(small[0]["regions_shaded"]
                                                          * per_region_ms / 1000, 3),
+                        "regions_x_bench_brick_mean_s": round(small[0]["regions_shaded"]
+                                                              * mean_ms / 1000, 3),
                         "stages_s": min(small, key=lambda s: s["timings"]["wall_s"])
                         ["timings"]["stages_s"]}},
         "1280x1024x4": {
@@ -78,6 +105,8 @@ def run() -> dict:
             "timings": {"wall_s": big["timings"]["wall_s"],
                         "regions_x_bench_brick_s": round(big["regions_shaded"]
                                                          * per_region_ms / 1000, 3),
+                        "regions_x_bench_brick_mean_s": round(big["regions_shaded"]
+                                                              * mean_ms / 1000, 3),
                         "stages_s": big["timings"]["stages_s"]}},
         "timings": {"load_average_before": [round(x, 2) for x in load_before],
                     "load_average_after": [round(x, 2) for x in os.getloadavg()]},
