@@ -12,6 +12,7 @@ Subcommands:
                                       the back end's stages (memory map by default)
     pfman info FILE [--set NAME=VALUE]... [--light FILE[:NAME=VALUE;...]]... [--fast] [--json]
                                       parameters, memory map, cost (pfman.info)
+    pfman render SCENE.py -o OUT.png  render a sim.gl scene (pfman.render_cli)
 
 A thin layer over the library (pfman.pipeline, pfman.codegen, pfman.info):
 nothing in pfman imports this module.  To add a subcommand: write
@@ -210,7 +211,14 @@ def add_info_command(subparsers) -> None:
     parser.set_defaults(handler=run_info)
 
 
-SUBCOMMANDS = [add_check_command, add_parse_command, add_compile_command, add_info_command]
+def add_render_command(subparsers) -> None:
+    """`pfman render` (pfman.render_cli; imported lazily like compile)."""
+    from .render_cli import add_render_command as add
+    add(subparsers)
+
+
+SUBCOMMANDS = [add_check_command, add_parse_command, add_compile_command, add_info_command,
+               add_render_command]
 
 
 class _ArgumentParser(argparse.ArgumentParser):
