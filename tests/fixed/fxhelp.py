@@ -7,7 +7,7 @@ import numpy as np
 import fixedfloat as ff
 from fixedfloat import Fixed, FixedFormat
 
-import reference as R
+from fixedfloat.reference import fixed_rational as R
 
 
 def F(t) -> FixedFormat:

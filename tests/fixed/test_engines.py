@@ -10,7 +10,7 @@ import pytest
 import fixedfloat as ff
 import importlib
 _engine = importlib.import_module("fixedfloat.engine")
-import reference as R
+from fixedfloat.reference import fixed_rational as R
 from fxhelp import F, fmt_id, fx
 
 LANES = 10_000

@@ -8,7 +8,7 @@ import pytest
 import fixedfloat as ff
 from fixedfloat import Fixed, FixedFormat
 
-import reference as R
+from fixedfloat.reference import fixed_rational as R
 from fxhelp import fx
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import fixedfloat as ff
-import reference as R
+from fixedfloat.reference import fixed_rational as R
 from fxhelp import BINARY, COMPARE, RING_OUT, UNARY, all_raws, check, check_bool, fmt_id, fx
 
 S8, U8 = (8, 0, True), (8, 0, False)

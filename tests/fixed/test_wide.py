@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import fixedfloat as ff
-import reference as R
+from fixedfloat.reference import fixed_rational as R
 from fxhelp import BINARY, COMPARE, UNARY, check, check_bool, fmt_id, fx
 
 N_PAIRS = 100_000

@@ -9,7 +9,7 @@ import fixedfloat as ff
 from fixedfloat import FixedFormat, Float, FLOAT16, FLOAT32, FLOAT64, BFLOAT16, FloatFormat
 from fixedfloat.floating import flush_to_zero
 
-from . import rational_ref as R
+from fixedfloat.reference import float_rational as R
 
 U64 = np.uint64
 MODES = ["half_even", "down", "up", "zero", "half_away", "half_up"]

@@ -10,8 +10,8 @@ from fixedfloat.float_format import FloatFormat, FLOAT16, BFLOAT16, FLOAT32, FLO
 from fixedfloat.floating import Float, fsqrt, minimum, maximum, floor, ceil, trunc, rint
 from fixedfloat.rounding import rounding
 
-from . import int_ref as I
-from . import rational_ref as R
+from fixedfloat.reference import float_int as I
+from fixedfloat.reference import float_rational as R
 
 U64 = np.uint64
 OPS = ["add", "sub", "mul", "div"]
