@@ -1,0 +1,122 @@
+"""The error measure of mathlib's functions against numpy float64 (shared by the ``math``
+campaigns and ``reports.precision``).
+
+On binary32 inputs ``x`` the reference is numpy's float64 function on ``x`` (exact inputs,
+float64 results): ``errors(y, f)`` gives, per input,
+
+* ``ulp``: binary32 steps between the result and the reference rounded to binary32 (0 =
+  correctly rounded); NaN matches NaN, +-inf match; a NaN against a number is infinite;
+* ``ulp_f64``: |y - f| / ulp32(f) with f the float64 value itself (``fitting.ulp``; finite
+  f and y only);
+* ``rel``: |y - f| / |f| over the normal range of binary32 results (|f| >= 2^-126);
+* ``faithful``: y is one of the two binary32 neighbours of f (f itself when representable).
+
+mathlib is the code under test; it is imported when a function is evaluated (this module is
+a tool layered above mathlib, not part of fixedfloat's arithmetic).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+import fixedfloat as ff
+
+F32 = np.float32
+BIG = float(np.finfo(F32).max)
+
+REFERENCES = {
+    "sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin, "acos": np.arccos,
+    "atan": np.arctan, "atan2": np.arctan2, "exp": np.exp, "exp2": np.exp2, "log": np.log,
+    "log2": np.log2, "pow": np.power, "sqrt": np.sqrt,
+}
+TWO_ARGS = ("atan2", "pow")
+
+
+def bits_of(v: float) -> int:
+    """The binary32 encoding of ``v`` rounded to binary32."""
+    return int(np.array(v, dtype=F32).view(np.uint32))
+
+
+def reduced_domains() -> dict:
+    """name -> (lo, hi) of the reduced argument (binary32 values), where one exists."""
+    from mathlib.polynomial import domain
+    half_ln2 = float(F32(math.log(2) / 2))
+    out = {"exp": (-half_ln2, half_ln2), "sqrt": (1.0, float(np.nextafter(F32(4), F32(0))))}
+    for name, kname in (("sin", "sin"), ("cos", "cos"), ("tan", "tan"), ("asin", "asin"),
+                        ("acos", "asin"), ("atan", "atan_r"), ("exp2", "exp2"), ("log", "ln"),
+                        ("log2", "log2")):
+        # atan: mathlib.atan's three-piece reduction feeds the atan_r kernel, whose domain
+        # [-1/2, 1/2] is the sweep (the 11-term atan kernel is no longer used)
+        out[name] = domain(kname, "exact")
+    return out
+
+
+def segments(lo: float, hi: float) -> list[tuple[int, int]]:
+    """Every binary32 of [lo, hi] as ranges [start, stop) of encodings, in sweep order:
+    the non-negative part upward from +0 (or lo), then the negative part upward in
+    magnitude from -0's successor (or -hi); -0 is not repeated."""
+    segs = []
+    if hi >= 0:
+        segs.append((bits_of(max(lo, 0.0)), bits_of(hi) + 1))
+    if lo < 0:
+        segs.append((0x80000000 + (1 if hi >= 0 else bits_of(-hi)), bits_of(lo) + 1))
+    return segs
+
+
+def _ordinal(a: np.ndarray) -> np.ndarray:
+    b = a.view(np.int32).astype(np.int64)
+    return np.where(b < 0, -(b & 0x7FFFFFFF), b)
+
+
+def errors(y: np.ndarray, f: np.ndarray) -> dict:
+    """Per-input error arrays of binary32 results y against float64 references f."""
+    from fitting.ulp import ulp_error
+    y = np.asarray(y, dtype=F32)
+    with np.errstate(over="ignore", invalid="ignore"):
+        r = f.astype(F32)
+    ulp = np.abs(_ordinal(y) - _ordinal(r)).astype(np.float64)
+    ny, nr = np.isnan(y), np.isnan(r)
+    ulp[ny & nr] = 0.0
+    ulp[ny ^ nr] = np.inf
+    fin = np.isfinite(f) & np.isfinite(y) & (np.abs(f) <= BIG)
+    frac = np.zeros_like(f)
+    frac[fin] = ulp_error(y[fin], f[fin])
+    rel = np.zeros_like(f)
+    nz = fin & (np.abs(f) >= 2.0 ** -126)        # relative error of normal results only
+    rel[nz] = np.abs(y[nz].astype(np.float64) - f[nz]) / np.abs(f[nz])
+    return {"ulp": ulp, "ulp_f64": frac, "rel": rel}
+
+
+def faithful(y: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """Whether each binary32 y is a faithful rounding of the float64 f (NaN for NaN)."""
+    y = np.asarray(y, dtype=F32)
+    with np.errstate(over="ignore", invalid="ignore"):
+        r = f.astype(F32)
+        rd = np.where(r.astype(np.float64) > f, np.nextafter(r, F32(-np.inf)), r)
+        ru = np.where(r.astype(np.float64) < f, np.nextafter(r, F32(np.inf)), r)
+    ok = (y == rd) | (y == ru)
+    return np.where(np.isnan(f), np.isnan(y), ok)
+
+
+def evaluate(name: str, variant: str, args) -> np.ndarray:
+    """mathlib's function on binary32 arguments, fast engine, as float32."""
+    import mathlib
+    with ff.engine("fast"):
+        return mathlib.FUNCTIONS[name](*args, variant=variant).to_numpy()
+
+
+def evaluate_reduced(name: str, variant: str, x) -> np.ndarray:
+    """``evaluate`` on inputs of the reduced domain: sin, cos, tan through
+    ``mathlib.trig.on_reduced_domain`` (the same bits there, without the reduction)."""
+    if name in ("sin", "cos", "tan"):
+        from mathlib import trig
+        with ff.engine("fast"):
+            return trig.on_reduced_domain(name, x, variant).to_numpy()
+    return evaluate(name, variant, (x,))
+
+
+def reference(name: str, args) -> np.ndarray:
+    """numpy float64's function on the (binary32) arguments."""
+    with np.errstate(all="ignore"):
+        return REFERENCES[name](*(a.astype(np.float64) for a in args))
