@@ -10,7 +10,9 @@ For each name in ``mathlib.FUNCTIONS`` and each variant ("exact", "fast") two sw
 * ``reduced`` the reduced domain the kernel sees (``REDUCED``: from the kernels' domains in
               ``mathlib/polynomials.json``; exp: |x| <= ln2/2; sqrt: [1, 4)), a dense
               uniform sample by default, every binary32 in it with ``exhaustive=True``
-              (``python -m reports.precision --exhaustive``; hours for the 2^31-input domains).
+              (``python -m reports.precision --exhaustive [--workers N | --dask ADDRESS]``:
+              a ``math`` campaign of ``fixedfloat.verify`` per row, which also defines the
+              error measure; hours for the 2^31-input domains).
               sin, cos, tan are swept there through ``mathlib.trig.on_reduced_domain``: the
               same program minus the Payne-Hanek reduction whose result those lanes discard
               (k = 0, u = x; same bits, tests/mathlib/test_trig.py), ~30x faster.
@@ -41,22 +43,16 @@ from pathlib import Path
 
 import numpy as np
 
-import fixedfloat as ff
+from fixedfloat.verify.math_measure import (REFERENCES, TWO_ARGS, bits_of, errors, evaluate,
+                                            reduced_domains, reference)
 
 F32 = np.float32
 DENSE = 1 << 17            # inputs per dense sweep
 PLOT_N = 20_000
 SEED = 19980719            # SIGGRAPH 98
-CHUNK = 1 << 22            # exhaustive sweeps are evaluated in chunks of this many inputs
+CHUNK = 1 << 22            # exhaustive sweeps: inputs per chunk of the math campaign
 TINY = float(np.uint32(1).view(F32))
-BIG = float(np.finfo(F32).max)
 
-REFERENCES = {
-    "sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin, "acos": np.arccos,
-    "atan": np.arctan, "atan2": np.arctan2, "exp": np.exp, "exp2": np.exp2, "log": np.log,
-    "log2": np.log2, "pow": np.power, "sqrt": np.sqrt,
-}
-TWO_ARGS = ("atan2", "pow")
 
 #: issue 4's targets (max ulp vs the rounded reference): exact variants only
 TARGET_REDUCED = {"sin": 1, "cos": 1, "exp": 1, "exp2": 1, "log": 1}
@@ -64,28 +60,10 @@ TARGET_DOMAIN = 2
 TARGET_DOMAIN_POW = 4
 
 
-def reduced_domains() -> dict:
-    """name -> (lo, hi) of the reduced argument (binary32 values), where one exists."""
-    from mathlib.polynomial import domain
-    half_ln2 = float(F32(math.log(2) / 2))
-    out = {"exp": (-half_ln2, half_ln2), "sqrt": (1.0, float(np.nextafter(F32(4), F32(0))))}
-    for name, kname in (("sin", "sin"), ("cos", "cos"), ("tan", "tan"), ("asin", "asin"),
-                        ("acos", "asin"), ("atan", "atan_r"), ("exp2", "exp2"), ("log", "ln"),
-                        ("log2", "log2")):
-        # atan: mathlib.atan's three-piece reduction feeds the atan_r kernel, whose domain
-        # [-1/2, 1/2] is the sweep (the 11-term atan kernel is no longer used)
-        out[name] = domain(kname, "exact")
-    return out
-
-
 # -- inputs ------------------------------------------------------------------------------------
-def _bits_of(v: float) -> int:
-    return int(np.array(v, dtype=F32).view(np.uint32))
-
-
 def _bits_uniform(rng, lo: float, hi: float, n: int) -> np.ndarray:
     """n binary32 uniform over the bit patterns of [lo, hi], 0 <= lo < hi."""
-    a, b = _bits_of(lo), _bits_of(hi)
+    a, b = bits_of(lo), bits_of(hi)
     return rng.integers(a, b + 1, n).astype(np.uint32).view(F32)
 
 
@@ -137,44 +115,6 @@ def inputs(name: str, sweep: str, n: int, rng):
     return (domain_sample(lo, hi, n, rng),)
 
 
-def exhaustive_chunks(name: str):
-    """Every binary32 of the reduced domain of ``name``, in chunks."""
-    lo, hi = reduced_domains()[name]
-    segs = []
-    if hi >= 0:
-        segs.append((_bits_of(max(lo, 0.0)), _bits_of(hi) + 1))
-    if lo < 0:
-        segs.append((0x80000000 + (1 if hi >= 0 else _bits_of(-hi)), _bits_of(lo) + 1))
-    for a, b in segs:
-        for s in range(a, b, CHUNK):
-            yield np.arange(s, min(s + CHUNK, b), dtype=np.uint64).astype(np.uint32).view(F32)
-
-
-# -- errors ------------------------------------------------------------------------------------
-def _ordinal(a: np.ndarray) -> np.ndarray:
-    b = a.view(np.int32).astype(np.int64)
-    return np.where(b < 0, -(b & 0x7FFFFFFF), b)
-
-
-def errors(y: np.ndarray, f: np.ndarray) -> dict:
-    """Per-input error arrays of binary32 results y against float64 references f."""
-    from fitting.ulp import ulp_error
-    y = np.asarray(y, dtype=F32)
-    with np.errstate(over="ignore", invalid="ignore"):
-        r = f.astype(F32)
-    ulp = np.abs(_ordinal(y) - _ordinal(r)).astype(np.float64)
-    ny, nr = np.isnan(y), np.isnan(r)
-    ulp[ny & nr] = 0.0
-    ulp[ny ^ nr] = np.inf
-    fin = np.isfinite(f) & np.isfinite(y) & (np.abs(f) <= BIG)
-    frac = np.zeros_like(f)
-    frac[fin] = ulp_error(y[fin], f[fin])
-    rel = np.zeros_like(f)
-    nz = fin & (np.abs(f) >= 2.0 ** -126)        # relative error of normal results only
-    rel[nz] = np.abs(y[nz].astype(np.float64) - f[nz]) / np.abs(f[nz])
-    return {"ulp": ulp, "ulp_f64": frac, "rel": rel}
-
-
 class _Acc:
     """Running max / sum of the error arrays over chunks."""
 
@@ -200,33 +140,27 @@ class _Acc:
                 "argmax": self.arg, "inputs": self.n}
 
 
-def evaluate(name: str, variant: str, args) -> np.ndarray:
-    import mathlib
-    with ff.engine("fast"):
-        return mathlib.FUNCTIONS[name](*args, variant=variant).to_numpy()
+ROW_KEYS = ("name", "variant", "sweep", "method", "domain", "max_ulp", "mean_ulp", "max_ulp_f64",
+            "max_rel", "rel_bits", "argmax", "inputs")
 
 
-def evaluate_reduced(name: str, variant: str, x) -> np.ndarray:
-    """``evaluate`` on inputs of the reduced domain (the exhaustive sweep's evaluator)."""
-    if name in ("sin", "cos", "tan"):
-        from mathlib import trig
-        with ff.engine("fast"):
-            return trig.on_reduced_domain(name, x, variant).to_numpy()
-    return evaluate(name, variant, (x,))
+def exhaustive_row(name: str, variant: str, **runner) -> dict:
+    """The exhaustive reduced-domain row: a ``math`` campaign of ``fixedfloat.verify``
+    (``runner``: its ``workers``, ``dask``, ``checkpoint``, ``quiet`` arguments)."""
+    from fixedfloat import verify
+    doc = verify.run({"kind": "math", "functions": [name], "variants": [variant],
+                      "chunk_size": CHUNK}, **runner).document
+    (task,) = doc["tasks"]
+    return {k: task[k] for k in ROW_KEYS}
 
 
-def reference(name: str, args) -> np.ndarray:
-    with np.errstate(all="ignore"):
-        return REFERENCES[name](*(a.astype(np.float64) for a in args))
-
-
-def measure(name: str, variant: str, sweep: str, n: int = DENSE, exhaustive: bool = False) -> dict:
-    """One row of the report."""
+def measure(name: str, variant: str, sweep: str, n: int = DENSE, exhaustive: bool = False,
+            runner: dict | None = None) -> dict:
+    """One row of the report (exhaustive rows through ``exhaustive_row``)."""
     import mathlib
     acc = _Acc()
     if exhaustive and sweep == "reduced":
-        for x in exhaustive_chunks(name):
-            acc.add((x,), errors(evaluate_reduced(name, variant, x), reference(name, (x,))))
+        return exhaustive_row(name, variant, **(runner or {}))
     else:
         rng = np.random.default_rng([SEED, sorted(REFERENCES).index(name), sweep == "reduced"])
         args = inputs(name, sweep, n, rng)
@@ -247,7 +181,8 @@ def _target(row):
     return TARGET_DOMAIN_POW if row["name"] == "pow" else TARGET_DOMAIN
 
 
-def report(exhaustive: bool = False, names=None, n: int = DENSE, variants=("exact", "fast")) -> dict:
+def report(exhaustive: bool = False, names=None, n: int = DENSE, variants=("exact", "fast"),
+           runner: dict | None = None) -> dict:
     import mathlib
     reduced = reduced_domains()
     rows = []
@@ -258,7 +193,7 @@ def report(exhaustive: bool = False, names=None, n: int = DENSE, variants=("exac
             for sweep in ("reduced", "domain"):
                 if sweep == "reduced" and name not in reduced:
                     continue
-                row = measure(name, variant, sweep, n, exhaustive)
+                row = measure(name, variant, sweep, n, exhaustive, runner)
                 t = _target(row)
                 row["target_ulp"] = t
                 row["meets_target"] = None if t is None else row["max_ulp"] <= t
@@ -371,10 +306,13 @@ def main(argv=None) -> int:
     p.add_argument("--names", nargs="*", help="only these functions")
     p.add_argument("--variants", nargs="*", choices=("exact", "fast"), default=("exact", "fast"),
                    help="only these variants")
+    p.add_argument("--workers", type=int, help="exhaustive sweeps: local processes (default all cores)")
+    p.add_argument("--dask", help="exhaustive sweeps: a dask scheduler tcp://HOST:8786 or local:N")
     p.add_argument("--json", action="store_true")
     p.add_argument("--out", type=Path, help="write precision.md/.json and the PNGs here")
     args = p.parse_args(argv)
-    data = report(exhaustive=args.exhaustive, names=args.names, variants=args.variants)
+    data = report(exhaustive=args.exhaustive, names=args.names, variants=args.variants,
+                  runner={"workers": args.workers, "dask": args.dask, "quiet": False})
     stem = "precision_exhaustive" if args.exhaustive else "precision"
     if args.out:
         args.out.mkdir(parents=True, exist_ok=True)

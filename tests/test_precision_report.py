@@ -72,18 +72,40 @@ def test_domain_sample_stays_in_domain_and_covers_binades():
 
 
 def test_exhaustive_segments_cover_the_reduced_domain(monkeypatch):
-    monkeypatch.setattr(P, "CHUNK", 1 << 20)
+    """The math campaign behind the exhaustive rows sweeps every binary32 of the domain once."""
+    from fixedfloat.verify import math_measure, math_sweep
+    spec = math_sweep.normalize({"functions": ["log2"], "variants": ["exact"]})
+    (task,), _ = math_sweep.plan(spec)
     lo, hi = P.reduced_domains()["log2"]
-    chunks = list(P.exhaustive_chunks("log2"))
-    x = np.concatenate(chunks)
+    x = np.concatenate([math_sweep.inputs(task, s, min(s + (1 << 20), task["cases"]))
+                        for s in range(0, task["cases"], 1 << 20)])
     assert x[0] == F32(lo) and x[-1] == F32(hi)
     assert x.size == int(np.float32(hi).view(np.uint32)) - int(np.float32(lo).view(np.uint32)) + 1
     assert np.all(np.diff(x) > 0)
     # a symmetric domain: both halves, +0 once, -0 not repeated
-    monkeypatch.setattr(P, "reduced_domains", lambda: {"t": (-2.0 ** -140, 2.0 ** -140)})
-    x = np.concatenate(list(P.exhaustive_chunks("t")))
+    monkeypatch.setattr(math_measure, "reduced_domains", lambda: {"t": (-2.0 ** -140, 2.0 ** -140)})
+    spec = math_sweep.normalize({"functions": ["sin"], "variants": ["exact"]})
+    spec["functions"] = ["t"]
+    (task,), _ = math_sweep.plan(spec)
+    x = math_sweep.inputs(task, 0, task["cases"])
     n_half = int(np.float32(2.0 ** -140).view(np.uint32))
     assert x.size == 2 * n_half + 1 and np.unique(x.view(np.uint32)).size == x.size
+
+
+def test_exhaustive_row_is_the_math_campaigns_row_and_matches_the_dense_measure():
+    """On a small interval, the campaign's row equals the report's own accumulation of the
+    error arrays over the same inputs (in one piece: the chunking does not matter)."""
+    from fixedfloat import verify
+    doc = verify.run({"kind": "math", "functions": ["log2"], "variants": ["fast"],
+                      "interval": [0.75, 0.7505], "chunk_size": 1000}, workers=1).document
+    (row,) = doc["tasks"]
+    lo, hi = row["domain"]
+    b = np.arange(int(np.float32(lo).view(np.uint32)), int(np.float32(hi).view(np.uint32)) + 1)
+    x = b.astype(np.uint32).view(F32)
+    acc = P._Acc()
+    acc.add((x,), P.errors(P.evaluate("log2", "fast", (x,)), P.reference("log2", (x,))))
+    want = acc.row()
+    assert {k: row[k] for k in want} == want and row["inputs"] > 3 * 1000
 
 
 def test_write_makes_one_png_per_function(tmp_path, monkeypatch):

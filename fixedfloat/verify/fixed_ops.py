@@ -25,11 +25,9 @@ from ..reference import fixed_rational as R
 from . import cases as C
 from .formats import format_name, parse_format
 from .hooks import load
-from .ops import SEEDED_MODES, _names
+from .ops import SEEDED_MODES, _names, rounding_modes
 
-#: the module itself (the package exports the context manager under this name); the modes
-#: are read from it at run time
-_rounding = importlib.import_module("fixedfloat.rounding")
+_rounding = importlib.import_module("fixedfloat.rounding")   # the module, not the context manager
 
 BINARY = {"add": (_fx.add, R.op_add), "sub": (_fx.sub, R.op_sub), "mul": (_fx.mul, R.op_mul),
           "div": (_fx.div, R.op_div), "mod": (_fx.mod, R.op_mod),
@@ -52,8 +50,8 @@ def normalize(spec: dict) -> dict:
     out["formats"] = [format_name(f) for f in fmts]
     out["ops"] = _names(out.get("ops", list(OPS)), OPS, "fixed op")
     modes = out.get("modes", "all")
-    out["modes"] = list(_rounding.ROUNDING_MODES) if modes in ("all", ["all"]) else \
-        _names(modes, _rounding.ROUNDING_MODES, "rounding mode")
+    out["modes"] = list(rounding_modes()) if modes in ("all", ["all"]) else \
+        _names(modes, rounding_modes(), "rounding mode")
     ov = out.get("overflows", "all")
     out["overflows"] = list(_rounding.OVERFLOW_MODES) if ov in ("all", ["all"]) else \
         _names(ov, _rounding.OVERFLOW_MODES, "overflow mode")

@@ -32,8 +32,7 @@ from . import cases as C
 from .formats import format_name, parse_format
 from .hooks import load
 
-#: the module itself (the package exports the context manager under this name); the modes
-#: are read from it at run time
+#: the module itself (the package exports the context manager under this name)
 _rounding = importlib.import_module("fixedfloat.rounding")
 
 U64 = np.uint64
@@ -43,6 +42,13 @@ REFERENCES = {"int": float_int, "rational": float_rational}
 #: modes whose result depends on more than the mode's name (a caller-given seed)
 SEEDED_MODES = tuple(getattr(_rounding, "SEEDED_MODES", ("stochastic",)))
 EXHAUSTIVE_MAX_BITS = 16
+
+
+def rounding_modes() -> tuple:
+    """``fixedfloat.ROUNDING_MODES`` as it is now (other branches add modes)."""
+    return tuple(importlib.import_module("fixedfloat").ROUNDING_MODES)
+
+
 _PUBLIC = {"add": lambda x, y: x + y, "sub": lambda x, y: x - y, "mul": lambda x, y: x * y,
            "div": lambda x, y: x / y, "sqrt": lambda x, y: fsqrt(x)}
 
@@ -61,8 +67,8 @@ def normalize(spec: dict) -> dict:
     out["formats"] = [format_name(f) for f in fmts]
     out["ops"] = _names(out.get("ops", list(OPS)), OPS, "op")
     modes = out.get("modes", "all")
-    out["modes"] = list(_rounding.ROUNDING_MODES) if modes in ("all", ["all"]) else \
-        _names(modes, _rounding.ROUNDING_MODES, "rounding mode")
+    out["modes"] = list(rounding_modes()) if modes in ("all", ["all"]) else \
+        _names(modes, rounding_modes(), "rounding mode")
     ftz = out.get("ftz", "off")
     out["ftz"] = {"off": [False], "on": [True], "both": [False, True]}[ftz] if isinstance(ftz, str) \
         else [bool(v) for v in ftz]
@@ -104,8 +110,9 @@ def _mode_note(spec, fmt, mode, ftz, against):
     if against == "microcode":
         return None
     ref = REFERENCES[against]
-    try:
-        ref.op("add", 0, 0, ref.Fmt(fmt.exp_bits, fmt.man_bits), mode)
+    one, three = fmt.bias << fmt.man_bits, ((fmt.bias + 1) << fmt.man_bits) | fmt.quiet_bit
+    try:                                    # 1/3 rounds in every format
+        ref.op("div", one, three, ref.Fmt(fmt.exp_bits, fmt.man_bits), mode)
     except (ValueError, KeyError):
         return f"reference {against!r} does not know rounding mode {mode!r}"
     return None

@@ -84,8 +84,9 @@ def run(spec: dict, *, workers: int | None = None, dask: str | None = None, chec
             wait_s += time.perf_counter() - t0
             for fut in sorted(done, key=lambda f: order[inflight[f].id]):
                 c = inflight.pop(fut)
+                t0 = time.perf_counter()
                 try:
-                    r = backend.result(fut)
+                    r = backend.result(fut)           # dask: fetched from the worker
                 except Exception as e:
                     if not backend.lost(e):
                         raise ChunkFailed(f"chunk {c.id} of task {tasks[c.task]['name']!r} "
@@ -99,6 +100,7 @@ def run(spec: dict, *, workers: int | None = None, dask: str | None = None, chec
                     backend.recover(fut)
                     pending.appendleft(c)
                     continue
+                wait_s += time.perf_counter() - t0
                 compute_s += r.pop("timings", {}).get("chunk_s", 0.0)
                 results[c.id] = r
                 if ckpt:
@@ -110,7 +112,9 @@ def run(spec: dict, *, workers: int | None = None, dask: str | None = None, chec
                     stop = order[c.id]
     finally:
         bar.close()
+        t0 = time.perf_counter()
         backend.close()
+        t_stop = time.perf_counter() - t0
         if ckpt:
             ckpt.close()
     t0 = time.perf_counter()
@@ -122,14 +126,17 @@ def run(spec: dict, *, workers: int | None = None, dask: str | None = None, chec
     merge_s = time.perf_counter() - t0
     wall = time.perf_counter() - t_start
     ran = len(results) - resumed
-    timings = {"wall_s": wall, "plan_s": t_plan, "backend_start_s": t_backend, "wait_s": wait_s,
+    timings = {"wall_s": wall, "plan_s": t_plan, "backend_start_s": t_backend,
+               "backend_stop_s": t_stop, "wait_s": wait_s,
                "checkpoint_s": ckpt_s, "merge_s": merge_s, "compute_s": compute_s,
                "backend": backend.name, "workers": backend.workers, "chunks_run": ran,
                "chunks_resumed": resumed, "worker_losses": lost,
                "cases_per_s": doc["cases"] / wall if wall > 0 else None,
-               # the runner's own work in this process (planning, bookkeeping, checkpoints,
-               # merging): wall time not spent computing chunks (serial) or waiting for them
-               "runner_s": (wall - compute_s) if backend.name == "serial" else (wall - wait_s - t_backend),
+               # the runner's own work in this process (planning, submitting, checkpoints,
+               # merging): wall time not spent computing chunks (serial), waiting for them or
+               # starting and stopping workers
+               "runner_s": (wall - compute_s) if backend.name == "serial"
+               else (wall - wait_s - t_backend - t_stop),
                "parallel_efficiency": compute_s / (wall * backend.workers) if wall > 0 else None}
     timings["runner_share"] = timings["runner_s"] / wall if wall > 0 else None
     return Result(doc, timings)

@@ -1,5 +1,5 @@
 """Float <-> Fixed conversions, ldexp, frexp, where: exact Fraction references
-(tests/float/rational_ref.py, independent of the library) and engine agreement."""
+(fixedfloat/reference/float_rational.py, independent of the library) and engine agreement."""
 from fractions import Fraction
 
 import numpy as np

@@ -131,7 +131,7 @@ def _check_vs_reference(fmt, mode, n, ref, seed_extra=0):
 @pytest.mark.parametrize("fmt", FORMATS, ids=lambda f: f.name)
 @pytest.mark.parametrize("mode", MODES)
 def test_fast_vs_int_reference_1e4(fmt, mode):
-    """>= 1e4 cases per op, mode and format against tests/float/int_ref.py."""
+    """>= 1e4 cases per op, mode and format against fixedfloat/reference/float_int.py."""
     _check_vs_reference(fmt, mode, 10000, I)
 
 
@@ -143,12 +143,9 @@ def test_fast_vs_fraction_reference(fmt, mode):
     _check_vs_reference(fmt, mode, 400, R, seed_extra=1)
 
 
-@pytest.mark.exhaustive
-@pytest.mark.parametrize("fmt", FORMATS, ids=lambda f: f.name)
-@pytest.mark.parametrize("mode", MODES)
-def test_fast_vs_references_long(fmt, mode):
-    _check_vs_reference(fmt, mode, 200000, I, seed_extra=2)
-    _check_vs_reference(fmt, mode, 20000, R, seed_extra=3)
+# The long version (2e5 cases per format, op and mode against the integer reference, 2e4
+# against the Fraction one) is a campaign of `make exhaustive` (python -m fixedfloat.verify ops
+# --format "binary16,bfloat16,float<4,3>,binary64" --modes all --cases 200000 --against int).
 
 
 @pytest.mark.parametrize("fmt", FORMATS + [FLOAT32], ids=lambda f: f.name)

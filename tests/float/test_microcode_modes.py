@@ -5,8 +5,9 @@ in all six rounding modes, with and without flush-to-zero.
 The fast engine is itself checked against numpy float32 and the exact
 rational reference (test_float.py); this file pins the microcode programs
 (whose cycles feed Table 2) to it on TestFloat-style boundary pairs and
-random pairs (uniform bits, close exponents, near underflow / overflow), and
-on every pair of operands for the formats of at most 8 bits.
+random pairs (uniform bits, close exponents, near underflow / overflow:
+``fixedfloat.verify.cases``), and on every pair of operands for the formats of at
+most 8 bits.
 """
 import numpy as np
 import pytest
@@ -14,40 +15,11 @@ import pytest
 from fixedfloat import float_fast as F, float_microcode as M
 from fixedfloat.cycles import count_cycles
 from fixedfloat.float_format import BFLOAT16, FLOAT16, FLOAT32, FloatFormat
+from fixedfloat.verify.cases import boundary, random_bits   # TestFloat-style patterns
 
 U64 = np.uint64
 MODES = ["half_even", "down", "up", "zero", "half_away", "half_up"]
 BINARY = ["add", "sub", "mul", "div"]
-
-
-def boundary(fmt):
-    """Boundary encodings: exponents at 0/1/2, around the bias and 2**(p+1),
-    near the top, inf/NaN; significands 0, 1, 2, all ones, all ones - 1, the
-    top bit, walking ones, runs of leading and trailing ones; both signs."""
-    m, b, top = fmt.man_bits, fmt.bias, fmt.exp_mask
-    p = fmt.precision
-    exps = sorted({0, 1, 2, b - p - 1, b - 2, b - 1, b, b + 1, b + 2, b + p, b + p + 1,
-                   top - 2, top - 1, top} & set(range(0, top + 1)))
-    full = (1 << m) - 1
-    sigs = {0, 1, 2, full, full - 1, 1 << (m - 1)}
-    sigs |= {1 << k for k in range(0, m, 3)}
-    sigs |= {full ^ ((1 << k) - 1) for k in range(1, m, 4)}
-    sigs |= {(1 << k) - 1 for k in range(1, m, 4)}
-    out = {(s << (fmt.width - 1)) | (e << m) | g for s in (0, 1) for e in exps for g in sigs}
-    return np.array(sorted(out), dtype=U64)
-
-
-def random_bits(rng, fmt, n):
-    """Uniform bit patterns mixed with close exponents (cancellation), tiny and
-    huge exponents (underflow / overflow)."""
-    m, b, top = fmt.man_bits, fmt.bias, fmt.exp_mask
-    raw = rng.integers(0, 1 << fmt.width, n, dtype=np.uint64)
-    keep = raw & U64(fmt.sign_bit | ((1 << m) - 1))
-    def at(lo, hi):                  # exponent fields in [lo, hi), clipped to the format's
-        lo, hi = max(lo, 0), min(hi, top + 1)
-        return keep | (rng.integers(lo, hi, n).astype(U64) << U64(m))
-    k = rng.integers(0, 4, n)
-    return np.choose(k, [raw, at(b - 12, b + 12), at(0, 24), at(top - 24, top + 1)]).astype(U64)
 
 
 def operands(fmt, seed):
@@ -172,23 +144,7 @@ def test_right_aligned_cycles_within_the_byte_aligned_ones():
                 assert cyc(fmt, op, ftz) <= cyc(ref, op, ftz), (fmt, ref, op, ftz)
 
 
-@pytest.mark.exhaustive
-def test_microcode_equals_fast_long():
-    """All boundary pairs plus 3e5 random pairs (binary32), every bfloat16 and
-    binary16 value against 8 partners, every op, mode and ftz setting (~40 s)."""
-    rng = np.random.default_rng(12345)
-    for fmt in (FLOAT32, BFLOAT16, FLOAT16):
-        c = boundary(fmt)
-        if fmt.width == 16:
-            a = np.repeat(np.arange(1 << 16, dtype=U64), 8)
-            b = random_bits(rng, fmt, len(a))
-            b[::2] = c[rng.integers(0, len(c), len(b[::2]))]
-        else:
-            a = np.concatenate([np.repeat(c, len(c)), random_bits(rng, fmt, 300000)])
-            b = np.concatenate([np.tile(c, len(c)), random_bits(rng, fmt, 300000)])
-        for mode in MODES:
-            for ftz in (False, True):
-                for op in BINARY:
-                    assert np.array_equal(getattr(M, op)(a, b, fmt, mode, ftz),
-                                          getattr(F, op)(a, b, fmt, mode, ftz)), (fmt, mode, ftz, op)
-                assert np.array_equal(M.sqrt(a, fmt, mode, ftz), F.sqrt(a, fmt, mode, ftz))
+# The long version (every binary16/bfloat16 value against many partners, 3e5 random binary32
+# pairs, every mode and ftz setting) is a campaign of `make exhaustive`:
+# python -m fixedfloat.verify ops --format binary32,bfloat16,binary16 --modes all --ftz both \
+#     --cases 524288 --against microcode

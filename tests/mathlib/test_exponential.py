@@ -406,25 +406,9 @@ def test_fast_variants_are_cheaper():
 
 
 # -- exhaustive sweeps (make exhaustive) -----------------------------------------------------
-@pytest.mark.exhaustive
-@pytest.mark.parametrize("name,kname", [("log2", "log2"), ("log", "ln")])
-def test_log_exhaustive_reduced_domain(name, kname):
-    x = bits_range(LOG_LO, LOG_HI)
-    got = E.FUNCTIONS[name](x).to_numpy()
-    assert ulp_dist(got, _ref(name, x)).max() <= 1
-
-
-@pytest.mark.exhaustive
-def test_exp_exhaustive_reduced_domain():
-    """Every binary32 with |x| <= 0.34657 (~ln2/2), in chunks of 2^22 (2.1e9 inputs)."""
-    top = int(bits(F32(0.34657)))
-    for sign in (0, 0x80000000):
-        for start in range(0, top + 1, 1 << 22):
-            b = np.arange(start, min(start + (1 << 22), top + 1), dtype=np.uint64) | sign
-            x = b.astype(np.uint32).view(F32)
-            assert ulp_dist(E.exp(x).to_numpy(), _ref("exp", x)).max() <= 1
-
-
+# Every input of the reduced domains of log, log2 ([0x3f3504f3, 0x3fb504f2]) and exp
+# (|x| <= ln2/2) within 1 ulp: campaigns of `make exhaustive` (python -m fixedfloat.verify math
+# --functions exp,log,log2 --variants exact --max-ulp 1).  The kernel identity below stays here.
 @pytest.mark.exhaustive
 @pytest.mark.parametrize("kname", ["ln", "log2"])
 def test_log_kernels_flush_to_zero_exhaustive(kname):

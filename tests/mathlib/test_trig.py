@@ -166,19 +166,9 @@ def test_bad_variant_and_input_types():
     assert mathlib.sin(np.float32(0.5)).shape == ()
 
 
-@pytest.mark.exhaustive
-@pytest.mark.parametrize("name", ["sin", "cos"])
-def test_exhaustive_sweep_of_the_reduced_domain(name, h):
-    """Every binary32 of [-RN32(pi/4), RN32(pi/4)] (2.1e9 inputs, chunks of 2^22; ~6 min each
-    here) through trig.on_reduced_domain, which gives the function's bits there (tested above
-    on samples): exact within 1 ulp."""
-    worst, top, step = 0.0, 0x3F490FDB, 1 << 22
-    for start in range(0, top + 1, step):
-        b = np.arange(start, min(start + step, top + 1), dtype=np.uint32)
-        for x in (b.view(np.float32), -b.view(np.float32)):
-            y = trig.on_reduced_domain(name, x).to_numpy()
-            worst = max(worst, float(h.ulp_error(y, REF[name](x.astype(np.float64))).max()))
-    assert worst <= 1.0
+# Every binary32 of the reduced domain [-RN32(pi/4), RN32(pi/4)] (2.1e9 inputs, through
+# trig.on_reduced_domain) within 1 ulp: a campaign of `make exhaustive` (python -m
+# fixedfloat.verify math --functions sin,cos --variants exact --max-ulp 1).
 
 
 @pytest.mark.parametrize("name", FUNCS)
