@@ -1,6 +1,7 @@
 """``python -m fixedfloat.verify KIND [options]``: the command line of ``run``.
 
-Exit status: 0 when the campaign is ok, 1 when it found mismatches (or stopped at one),
+Exit status: 0 when the campaign is ok, 1 when it found mismatches (or stopped at one, or
+is not complete yet),
 2 for a usage error (a bad format name, op, mode, ...), 3 when a chunk failed for good.
 """
 from __future__ import annotations
@@ -44,6 +45,8 @@ def _parser():
     where.add_argument("--dask", help="tcp://HOST:8786 (a running scheduler) or local:N (a LocalCluster)")
     p.add_argument("--checkpoint", type=Path, help="resume from / append to this file")
     p.add_argument("--stop-at-first", action="store_true", help="stop at the first chunk with a mismatch")
+    p.add_argument("--max-chunks", type=int, help="run at most N more chunks now (with --checkpoint: "
+                                                  "a campaign in slices)")
     p.add_argument("--out", type=Path, help="write FILE.json, FILE.md and FILE.timings.json")
     p.add_argument("--quiet", action="store_true", help="no progress bar (for logs)")
     return p
@@ -77,7 +80,8 @@ def main(argv=None) -> int:
             from .formats import format_name
             spec["formats"] = [format_name(f) for f in parse_formats(spec["formats"])]
         result = run(spec, workers=a.workers, dask=a.dask, checkpoint=a.checkpoint,
-                     quiet=a.quiet, stop_at_first=a.stop_at_first)
+                     quiet=a.quiet, stop_at_first=a.stop_at_first,
+                     max_chunks=a.max_chunks)
     except ValueError as e:
         p.error(str(e))
     except ChunkFailed as e:

@@ -12,7 +12,6 @@ and ``cases`` random ones.
 """
 from __future__ import annotations
 
-import importlib
 from fractions import Fraction
 
 import numpy as np
@@ -22,12 +21,12 @@ from ..engine import ENGINES, engine as _engine
 from ..fixed import Fixed
 from ..fixed_format import FixedFormat
 from ..reference import fixed_rational as R
+from ..rounding import OVERFLOW_MODES
 from . import cases as C
+from .fields import SEEDED_MODES, common, names
 from .formats import format_name, parse_format
 from .hooks import load
-from .ops import SEEDED_MODES, _names, rounding_modes
 
-_rounding = importlib.import_module("fixedfloat.rounding")   # the module, not the context manager
 
 BINARY = {"add": (_fx.add, R.op_add), "sub": (_fx.sub, R.op_sub), "mul": (_fx.mul, R.op_mul),
           "div": (_fx.div, R.op_div), "mod": (_fx.mod, R.op_mod),
@@ -48,21 +47,8 @@ def normalize(spec: dict) -> dict:
             raise ValueError(f"--exhaustive covers operands of at most {EXHAUSTIVE_MAX_BITS} bits; "
                              f"{format_name(f)} has {f.size} (use --cases N)")
     out["formats"] = [format_name(f) for f in fmts]
-    out["ops"] = _names(out.get("ops", list(OPS)), OPS, "fixed op")
-    modes = out.get("modes", "all")
-    out["modes"] = list(rounding_modes()) if modes in ("all", ["all"]) else \
-        _names(modes, rounding_modes(), "rounding mode")
-    ov = out.get("overflows", "all")
-    out["overflows"] = list(_rounding.OVERFLOW_MODES) if ov in ("all", ["all"]) else \
-        _names(ov, _rounding.OVERFLOW_MODES, "overflow mode")
-    out["against"] = _names([out.get("against", "reference")], ("reference", "microcode"),
-                            "against")[0]
-    out["engine"] = _names([out.get("engine", "fast")], ENGINES, "engine")[0]
-    if out["against"] == "microcode" and out["engine"] == "microcode":
-        out["engine"] = "fast"
-    out["exhaustive"] = bool(out.get("exhaustive", False))
-    out["cases"] = int(out.get("cases", 20_000))
-    return out
+    out["overflows"] = names(out.get("overflows", "all"), OVERFLOW_MODES, "overflow mode")
+    return common(out, OPS, ("reference", "microcode"), "reference", 20_000)
 
 
 def _tup(f: FixedFormat):

@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from . import math_measure as M
+from .fields import names
 
 F32 = np.float32
 ONE_ARG = tuple(n for n in M.REFERENCES if n not in M.TWO_ARGS)
@@ -28,21 +29,9 @@ HIST_LABELS = ["0", "1", "2"] + [f"{2 ** (k - 1) + 1}-{2 ** k}" for k in range(2
 
 def normalize(spec: dict) -> dict:
     out = dict(spec)
-    names = out.get("functions") or list(ONE_ARG)
-    if isinstance(names, str):
-        names = [n.strip() for n in names.split(",") if n.strip()]
-    for n in names:
-        if n not in ONE_ARG:
-            raise ValueError(f"math campaigns sweep one-argument functions: {n!r} is not one of "
-                             f"{', '.join(ONE_ARG)}")
-    out["functions"] = list(names)
-    variants = out.get("variants", list(VARIANTS))
-    if isinstance(variants, str):
-        variants = [v.strip() for v in variants.split(",") if v.strip()]
-    for v in variants:
-        if v not in VARIANTS:
-            raise ValueError(f"unknown variant {v!r}; expected one of {', '.join(VARIANTS)}")
-    out["variants"] = list(variants)
+    out["functions"] = names(out.get("functions") or list(ONE_ARG), ONE_ARG,
+                             "one-argument function (math campaigns sweep those)")
+    out["variants"] = names(out.get("variants", list(VARIANTS)), VARIANTS, "variant")
     iv = out.get("interval")
     if iv is not None:
         lo, hi = (float(F32(v)) for v in iv)

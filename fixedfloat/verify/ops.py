@@ -19,34 +19,25 @@ of at most 16 bits) or the TestFloat-style boundary pairs plus ``cases`` random 
 """
 from __future__ import annotations
 
-import importlib
-
 import numpy as np
 
 from ..cycles import count_cycles
 from ..engine import ENGINES, engine as _engine
 from ..float_format import FloatFormat
 from ..floating import Float, flush_to_zero, fsqrt
+from ..rounding import rounding as rounding_mode
 from ..reference import float_ftz, float_int, float_numpy, float_rational
 from . import cases as C
+from .fields import SEEDED_MODES, common
 from .formats import format_name, parse_format
 from .hooks import load
 
-#: the module itself (the package exports the context manager under this name)
-_rounding = importlib.import_module("fixedfloat.rounding")
 
 U64 = np.uint64
 OPS = ("add", "sub", "mul", "div", "sqrt")
 AGAINST = ("auto", "numpy", "int", "rational", "microcode")
 REFERENCES = {"int": float_int, "rational": float_rational}
-#: modes whose result depends on more than the mode's name (a caller-given seed)
-SEEDED_MODES = tuple(getattr(_rounding, "SEEDED_MODES", ("stochastic",)))
 EXHAUSTIVE_MAX_BITS = 16
-
-
-def rounding_modes() -> tuple:
-    """``fixedfloat.ROUNDING_MODES`` as it is now (other branches add modes)."""
-    return tuple(importlib.import_module("fixedfloat").ROUNDING_MODES)
 
 
 _PUBLIC = {"add": lambda x, y: x + y, "sub": lambda x, y: x - y, "mul": lambda x, y: x * y,
@@ -65,31 +56,10 @@ def normalize(spec: dict) -> dict:
             raise ValueError(f"--exhaustive covers formats of at most {EXHAUSTIVE_MAX_BITS} bits; "
                              f"{format_name(f)} has {f.width} (use --cases N)")
     out["formats"] = [format_name(f) for f in fmts]
-    out["ops"] = _names(out.get("ops", list(OPS)), OPS, "op")
-    modes = out.get("modes", "all")
-    out["modes"] = list(rounding_modes()) if modes in ("all", ["all"]) else \
-        _names(modes, rounding_modes(), "rounding mode")
     ftz = out.get("ftz", "off")
     out["ftz"] = {"off": [False], "on": [True], "both": [False, True]}[ftz] if isinstance(ftz, str) \
         else [bool(v) for v in ftz]
-    out["against"] = _names([out.get("against", "auto")], AGAINST, "against")[0]
-    out["engine"] = _names([out.get("engine", "fast")], ENGINES, "engine")[0]
-    if out["against"] == "microcode" and out["engine"] == "microcode":
-        out["engine"] = "fast"
-    out["exhaustive"] = bool(out.get("exhaustive", False))
-    out["cases"] = int(out.get("cases", 100_000))
-    return out
-
-
-def _names(values, allowed, what):
-    if isinstance(values, str):
-        values = [v.strip() for v in values.split(",") if v.strip()]
-    bad = [v for v in values if v not in allowed]
-    if bad:
-        raise ValueError(f"unknown {what} {bad[0]!r}; expected one of {', '.join(allowed)}")
-    return list(values)
-
-
+    return common(out, OPS, AGAINST, "auto", 100_000)
 def _against(spec, fmt, mode, ftz):
     a = spec["against"]
     if a == "auto":
@@ -156,7 +126,7 @@ def evaluate(op, a, b, fmt, mode, ftz, engine):
     """The public ``Float`` operator on ``engine``: (result encodings, cycles)."""
     fa = Float.from_bits(a, fmt)
     fb = None if b is None else Float.from_bits(b, fmt)
-    with _engine(engine), _rounding.rounding(mode), flush_to_zero(ftz), count_cycles() as c:
+    with _engine(engine), rounding_mode(mode), flush_to_zero(ftz), count_cycles() as c:
         r = _PUBLIC[op](fa, fb)
     return r.bits.astype(U64), c.cycles
 

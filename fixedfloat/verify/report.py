@@ -11,9 +11,11 @@ Schema ``fixedfloat.verify/1`` (JSON object; keys sorted when written):
   modules document the fields); ``fingerprint``: sha256 of its canonical JSON;
 * ``cases``: cases checked; ``mismatches``: cases that disagreed; ``ok``: no mismatch (and,
   against the other engine, equal cycles) and ``complete``;
-* ``complete``: every chunk merged; ``stopped_at``: with ``stop_at_first``, the id of the
-  first chunk (in chunk order) with a mismatch, where the merge stopped, else null;
-* ``chunks``: ``{"size", "count", "merged"}``;
+* ``complete``: every chunk merged (not so after ``stop_at_first`` or a ``max_chunks``
+  slice); ``stopped_at``: with ``stop_at_first``, the id of the first chunk (in chunk order)
+  with a mismatch, where the merge stopped, else null;
+* ``chunks``: ``{"size", "count", "merged"}`` (cases per chunk, chunks in the campaign,
+  chunks merged here);
 * ``tasks``: one row per task, in plan order: ``task`` (its name), ``cases``, ``mismatches``,
   ``failures`` (the first ``max_failures`` failing cases in case order, each with its
   ``chunk`` id and ``case`` number: ops ``a``, ``b``, ``got``, ``want`` as hex encodings,
@@ -35,8 +37,11 @@ from pathlib import Path
 SCHEMA = "fixedfloat.verify/1"
 
 
-def document(spec, fingerprint, tasks, skipped, chunks, results, stopped_at, mod) -> dict:
-    """Merge ``results`` (chunk id -> result) over ``chunks`` (in chunk order)."""
+def document(spec, fingerprint, tasks, skipped, chunks, results, stopped_at, mod,
+             total_chunks: int | None = None) -> dict:
+    """Merge ``results`` (chunk id -> result) over ``chunks`` (in chunk order; of
+    ``total_chunks``, all of them by default)."""
+    total_chunks = len(chunks) if total_chunks is None else total_chunks
     by_task: dict[int, list] = {}
     for c in chunks:
         by_task.setdefault(c.task, []).append(c)
@@ -53,10 +58,11 @@ def document(spec, fingerprint, tasks, skipped, chunks, results, stopped_at, mod
         bad += row["mismatches"]
         rows.append(row)
     first = [{"task": r["task"], **f} for r in rows for f in r["failures"]][:spec["max_failures"]]
+    complete = stopped_at is None and len(chunks) == total_chunks
     return {"schema": SCHEMA, "kind": spec["kind"], "campaign": spec, "fingerprint": fingerprint,
-            "cases": total, "mismatches": bad, "ok": bad == 0 and cycles_ok and stopped_at is None,
-            "complete": stopped_at is None, "stopped_at": stopped_at,
-            "chunks": {"size": spec["chunk_size"], "merged": len(chunks)},
+            "cases": total, "mismatches": bad, "ok": bad == 0 and cycles_ok and complete,
+            "complete": complete, "stopped_at": stopped_at,
+            "chunks": {"size": spec["chunk_size"], "count": total_chunks, "merged": len(chunks)},
             "tasks": rows, "skipped": skipped, "first_failures": first}
 
 
@@ -70,7 +76,9 @@ def markdown(doc: dict) -> str:
     lines = [f"# Verification campaign: {doc['kind']}", "",
              f"{doc['cases']} cases, **{doc['mismatches']} mismatches**, "
              f"{'ok' if doc['ok'] else 'NOT OK'}"
-             + ("" if doc["complete"] else f" (stopped at chunk {doc['stopped_at']})") + ".",
+             + ("" if doc["complete"] else f" (incomplete: {doc['chunks']['merged']} of "
+                f"{doc['chunks']['count']} chunks" + (f", stopped at chunk {doc['stopped_at']})"
+                                                        if doc["stopped_at"] else ")")) + ".",
              f"Formats: {', '.join(c.get('formats', [])) or '-'}; chunks of {c['chunk_size']} cases, "
              f"fingerprint `{doc['fingerprint'][:12]}`.", ""]
     rows = sorted(doc["tasks"], key=lambda r: r["mismatches"] == 0)

@@ -43,12 +43,15 @@ class ChunkFailed(RuntimeError):
 
 
 def run(spec: dict, *, workers: int | None = None, dask: str | None = None, checkpoint=None,
-        quiet: bool = True, stop_at_first: bool = False, max_attempts: int = 4) -> Result:
+        quiet: bool = True, stop_at_first: bool = False, max_chunks: int | None = None,
+        max_attempts: int = 4) -> Result:
     """Run the campaign ``spec`` (``campaign.normalize``) and merge its document.
 
     ``workers``: local processes (default: all cores; 1 runs in this process); ``dask``:
     "tcp://HOST:PORT" or "local:N"; ``checkpoint``: a file to resume from and append to;
-    ``quiet``: no progress bar."""
+    ``quiet``: no progress bar; ``max_chunks``: run at most this many chunks now (the next
+    ones in chunk order; with a checkpoint, a campaign then runs in slices), the document
+    merging the chunks done so far (``complete`` false until all are)."""
     t_start = time.perf_counter()
     spec = normalize(spec)
     fp = fingerprint(spec)
@@ -63,6 +66,8 @@ def run(spec: dict, *, workers: int | None = None, dask: str | None = None, chec
     if stop_at_first:
         stop = min((order[i] for i, r in results.items() if r["mismatches"]), default=None)
     pending = deque(c for c in chunks if c.id not in results)
+    if max_chunks is not None:
+        pending = deque(list(pending)[:max_chunks])
     t_plan = time.perf_counter() - t_start
     backend = backends.make(workers, dask)
     t_backend = time.perf_counter() - t_start - t_plan
@@ -118,11 +123,11 @@ def run(spec: dict, *, workers: int | None = None, dask: str | None = None, chec
         if ckpt:
             ckpt.close()
     t0 = time.perf_counter()
-    merged = chunks if stop is None else chunks[:stop + 1]
+    merged = [c for c in (chunks if stop is None else chunks[:stop + 1]) if c.id in results]
     for r in results.values():
         r.pop("timings", None)
     doc = report.document(spec, fp, tasks, skipped, merged, results,
-                          None if stop is None else chunks[stop].id, mod)
+                          None if stop is None else chunks[stop].id, mod, len(chunks))
     merge_s = time.perf_counter() - t0
     wall = time.perf_counter() - t_start
     ran = len(results) - resumed

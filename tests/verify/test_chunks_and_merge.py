@@ -92,3 +92,15 @@ def test_modes_are_read_at_run_time_and_seeded_ones_are_skipped(monkeypatch):
     assert "needs a caller-given seed" in reasons["mul float<2,1> stochastic ftz=off"]
     assert "does not know rounding mode 'sideways'" in reasons["mul float<2,1> sideways ftz=off"]
     assert len(doc["tasks"]) == 6 and doc["ok"]
+
+
+def test_a_campaign_in_slices_equals_one_run(tmp_path):
+    spec = {**SMALL, "chunk_size": 500}
+    whole = report.dumps(run(spec, workers=1).document)
+    ck = tmp_path / "slices.ckpt"
+    first = run(spec, workers=1, checkpoint=ck, max_chunks=10)
+    assert not first.document["complete"] and not first.ok
+    assert first.document["chunks"]["merged"] == 10 and first.document["cases"] == 4096 + 500
+    while not (r := run(spec, workers=1, checkpoint=ck, max_chunks=7)).document["complete"]:
+        assert r.timings["chunks_run"] == 7
+    assert report.dumps(r.document) == whole
