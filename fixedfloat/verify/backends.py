@@ -60,7 +60,7 @@ class LocalProcesses:
         self._ctx = multiprocessing.get_context("spawn")
         self._generation = 0
         self._pool = self._new_pool()
-        self._gen_of = {}
+        self._gen_of, self._last_generation = {}, None
 
     def _new_pool(self):
         return cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=self._ctx)
@@ -75,14 +75,16 @@ class LocalProcesses:
         return list(done)
 
     def result(self, fut):
+        self._last_generation = self._gen_of.pop(fut, None)
         return fut.result()
 
     def lost(self, exc) -> bool:
         return isinstance(exc, cf.process.BrokenProcessPool)
 
     def recover(self, fut):
-        """A worker died: the pool is broken (all its futures fail); build a new one, once."""
-        if self._gen_of.pop(fut, None) == self._generation:
+        """A worker died: the pool is broken (all its futures fail); build a new one, once
+        (``fut``'s result was just asked for: its pool generation is the last one seen)."""
+        if self._last_generation == self._generation:
             self._pool.shutdown(wait=False, cancel_futures=True)
             self._generation += 1
             self._pool = self._new_pool()

@@ -94,8 +94,11 @@ def main(argv=None) -> int:
         print(json.dumps({k: doc[k] for k in ("kind", "cases", "mismatches", "ok", "complete",
                                                "first_failures")}, indent=1))
     t = result.timings
+    state = "ok" if doc["ok"] else ("NOT OK" if doc["mismatches"] or doc["stopped_at"] else
+                                    f"incomplete ({doc['chunks']['merged']} of "
+                                    f"{doc['chunks']['count']} chunks)")
     print(f"verify {doc['kind']}: {doc['cases']} cases, {doc['mismatches']} mismatches, "
-          f"{'ok' if doc['ok'] else 'NOT OK'}; {t['wall_s']:.1f} s on {t['workers']} "
+          f"{state}; {t['wall_s']:.1f} s on {t['workers']} "
           f"{t['backend']} worker(s), {t['chunks_run']} chunks run, {t['chunks_resumed']} resumed",
           file=sys.stderr)
     return 0 if doc["ok"] else 1

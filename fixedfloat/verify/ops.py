@@ -60,6 +60,8 @@ def normalize(spec: dict) -> dict:
     out["ftz"] = {"off": [False], "on": [True], "both": [False, True]}[ftz] if isinstance(ftz, str) \
         else [bool(v) for v in ftz]
     return common(out, OPS, AGAINST, "auto", 100_000)
+
+
 def _against(spec, fmt, mode, ftz):
     a = spec["against"]
     if a == "auto":
@@ -75,7 +77,7 @@ def _mode_note(spec, fmt, mode, ftz, against):
         return f"rounding mode {mode!r} needs a caller-given seed: not campaigned"
     if against == "numpy":
         if mode != "half_even" or ftz or not float_numpy.has(fmt.exp_bits, fmt.man_bits):
-            return f"numpy is a reference for binary16/32/64 half_even without ftz only"
+            return "numpy is a reference for binary16/32/64 half_even without ftz only"
         return None
     if against == "microcode":
         return None
@@ -189,6 +191,6 @@ def merge_task(spec, task, results) -> dict:
         seen = sorted({r[key] for r in results if r.get(key) is not None})
         if seen:
             row[key] = seen[0] if len(seen) == 1 else seen
-    if "cycles_other" in row:
-        row["cycles_agree"] = row.get("cycles") == row["cycles_other"]
+    if "cycles_other" in row and "cycles" in row:        # (an under_test hook has no cycles)
+        row["cycles_agree"] = row["cycles"] == row["cycles_other"]
     return row
