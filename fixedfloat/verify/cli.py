@@ -34,7 +34,8 @@ def _parser():
     p.add_argument("--cases", type=int, help="random cases per task beyond the boundary patterns")
     p.add_argument("--functions", help="math: comma-separated mathlib functions (default: all one-argument ones)")
     p.add_argument("--variants", help="math: exact,fast (default both)")
-    p.add_argument("--interval", help="math: LO,HI instead of the reduced domain")
+    p.add_argument("--interval", help="math: LO,HI instead of the reduced domain "
+                                      "(--interval=-0.5,0.5 for a negative LO)")
     p.add_argument("--max-ulp", type=float, help="math: inputs above this ulp error are mismatches")
     p.add_argument("--seed", type=int)
     p.add_argument("--chunk-size", type=int)
