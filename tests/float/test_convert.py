@@ -1,5 +1,5 @@
 """Float <-> Fixed conversions, ldexp, frexp, where: exact Fraction references
-(tests/float/rational_ref.py, independent of the library) and engine agreement."""
+(fixedfloat/reference/float_rational.py, independent of the library) and engine agreement."""
 from fractions import Fraction
 
 import numpy as np
@@ -9,7 +9,7 @@ import fixedfloat as ff
 from fixedfloat import FixedFormat, Float, FLOAT16, FLOAT32, FLOAT64, BFLOAT16, FloatFormat
 from fixedfloat.floating import flush_to_zero
 
-from . import rational_ref as R
+from fixedfloat.reference import float_rational as R
 
 U64 = np.uint64
 MODES = ["half_even", "down", "up", "zero", "half_away", "half_up"]
