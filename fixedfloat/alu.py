@@ -6,7 +6,8 @@ flag or the enable flag).  Every function below is one micro-operation: it
 computes its result for all lanes at once and charges
 ``MICRO_OP_CYCLES[name]`` cycles once (a SIMD array pays per instruction, not
 per lane).  Multi-byte numbers are lists of bytes, least significant first
-(``fixedfloat.byteplanes``).
+(``fixedfloat.byteplanes``); the chains of micro-ops over them (add chains,
+compare chains, masked word moves and shifts) live in ``fixedfloat.words``.
 
 Semantics are exact integer semantics on bytes; none of them depends on
 anything but its arguments.  The enable flag is modelled by ``select``: an
@@ -19,7 +20,16 @@ from __future__ import annotations
 import numpy as np
 
 from .costs import MICRO_OP_CYCLES as _COST
-from .cycles import charge_micro as _charge
+from .cycles import charge_micro
+
+
+def charge(name: str, count: int = 1) -> None:
+    """Charge ``count`` instructions of micro-op ``name`` (its cost-table entry
+    each).  Every micro-op below charges through here, and so do the fused
+    chains of ``fixedfloat.words`` (``count`` byte micro-ops computed in one
+    numpy pass): nothing else reads the cost table."""
+    charge_micro(name, count * _COST[name])
+
 
 U8 = np.uint8
 U16 = np.uint16
@@ -32,25 +42,25 @@ def _u8(x: np.ndarray) -> np.ndarray:
 
 def const(value: int, lanes: int) -> np.ndarray:
     """Broadcast the immediate byte ``value`` (0..255) to every lane."""
-    _charge("const", _COST["const"])
+    charge("const")
     return np.full(lanes, value & 0xFF, dtype=U8)
 
 
 def move(a: np.ndarray) -> np.ndarray:
     """Copy a byte."""
-    _charge("move", _COST["move"])
+    charge("move")
     return a.copy()
 
 
 def flag_const(value: int, lanes: int) -> np.ndarray:
     """Set (1) or clear (0) the carry flag in every lane."""
-    _charge("flag", _COST["flag"])
+    charge("flag")
     return np.full(lanes, 1 if value else 0, dtype=U8)
 
 
 def add(a: np.ndarray, b: np.ndarray, carry: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``a + b + carry`` -> (low byte, carry out)."""
-    _charge("add", _COST["add"])
+    charge("add")
     if a.dtype == U8 and b.dtype == U8:          # bytes: wrap in uint8, carries by compare
         s = a + b
         c = s < a
@@ -65,7 +75,7 @@ def add(a: np.ndarray, b: np.ndarray, carry: np.ndarray) -> tuple[np.ndarray, np
 
 def sub(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``a - b - borrow`` -> (low byte, borrow out: 1 if it went below 0)."""
-    _charge("sub", _COST["sub"])
+    charge("sub")
     t = a.astype(U16) + 0x100
     t -= b
     t -= borrow
@@ -73,37 +83,41 @@ def sub(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> tuple[np.ndarray, n
 
 
 def compare(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> np.ndarray:
-    """Borrow out of ``a - b - borrow`` (flag only; nothing written).
+    """Borrow out of ``a - b - borrow`` (flag only; nothing written): 1 where
+    ``a < b + borrow``.
 
     Chained from the low byte up, the final borrow is 1 exactly when the
-    unsigned multi-byte ``a < b``."""
-    _charge("compare", _COST["compare"])
+    unsigned multi-byte ``a < b`` (``fixedfloat.words.compare_chain``)."""
+    charge("compare")
+    if a.dtype == U8 and b.dtype == U8 and borrow.dtype == U8:
+        if is_cleared_flag(borrow):
+            return (a < b).view(U8)
+        return ((a < b) | ((a == b) & borrow.view(bool))).view(U8)
     return ((a.astype(I32) - b - borrow) < 0).astype(U8)
 
-
 def and_(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    _charge("logic", _COST["logic"])
+    charge("logic")
     return a & b
 
 
 def or_(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    _charge("logic", _COST["logic"])
+    charge("logic")
     return a | b
 
 
 def xor(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    _charge("logic", _COST["logic"])
+    charge("logic")
     return a ^ b
 
 
 def not_(a: np.ndarray) -> np.ndarray:
-    _charge("not", _COST["not"])
+    charge("not")
     return ~a
 
 
 def sign(a: np.ndarray) -> np.ndarray:
     """0xFF where bit 7 of ``a`` is set, else 0x00 (arithmetic shift by 7)."""
-    _charge("sign", _COST["sign"])
+    charge("sign")
     return _u8(-(a.astype(I32) >> 7))
 
 
@@ -114,46 +128,46 @@ def funnel(hi: np.ndarray, lo: np.ndarray, k: int) -> np.ndarray:
     per result byte; whole-byte shifts are free (a different byte address)."""
     if not 0 <= k <= 8:
         raise ValueError(f"funnel shift amount {k} outside 0..8")
-    _charge("funnel", _COST["funnel"])
+    charge("funnel")
     return _u8(((hi.astype(I32) << 8) | lo) >> k)
 
 
 def select(flag: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``a`` where ``flag`` is 1, else ``b``: an enable-masked move."""
-    _charge("select", _COST["select"])
+    charge("select")
     return np.where(flag.astype(bool), a, b).astype(U8)
 
 
 def flag_from(cond: np.ndarray) -> np.ndarray:
     """Load the enable/carry flag from bit 0 of a byte."""
-    _charge("flag", _COST["flag"])
+    charge("flag")
     return (cond & 1).astype(U8)
 
 
 def flag_not(f: np.ndarray) -> np.ndarray:
     """Invert a flag (flip the enable bits, as an ``else`` does)."""
-    _charge("flag", _COST["flag"])
+    charge("flag")
     return (f ^ 1).astype(U8)
 
 
 def flag_and(f: np.ndarray, g: np.ndarray) -> np.ndarray:
-    _charge("flag", _COST["flag"])
+    charge("flag")
     return f & g
 
 
 def flag_or(f: np.ndarray, g: np.ndarray) -> np.ndarray:
-    _charge("flag", _COST["flag"])
+    charge("flag")
     return f | g
 
 
 def flag_xor(f: np.ndarray, g: np.ndarray) -> np.ndarray:
-    _charge("flag", _COST["flag"])
+    charge("flag")
     return f ^ g
 
 
 def mul(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Unsigned 8x8 -> 16 multiply: (low byte, high byte)."""
-    _charge("mul", _COST["mul"])
+    charge("mul")
     t = a.astype(I32) * b
     return _u8(t), _u8(t >> 8)
 
@@ -174,7 +188,7 @@ def mac(acc: np.ndarray, a: np.ndarray, b: np.ndarray, carry: np.ndarray, *,
     top byte of a signed number is its signed digit).  The caller guarantees
     the carry fits a byte in the interpretation it next reads it with.
     """
-    _charge("mac", _COST["mac"])
+    charge("mac")
     t = (_as_int(acc, acc_signed) + _as_int(a, a_signed) * _as_int(b, b_signed)
          + _as_int(carry, carry_signed))
     return _u8(t), _u8(t >> 8)
@@ -182,7 +196,7 @@ def mac(acc: np.ndarray, a: np.ndarray, b: np.ndarray, carry: np.ndarray, *,
 
 def store(carry: np.ndarray) -> np.ndarray:
     """Write a byte held in the ALU (a multiply row's final carry) to memory."""
-    _charge("store", _COST["store"])
+    charge("store")
     return carry.astype(U8)
 
 
@@ -194,7 +208,7 @@ def shift1(a: np.ndarray, carry_in: np.ndarray, left: bool = True, bits: int = 1
     Right: ``(a >> bits) | (carry_in << (8 - bits))`` -> (byte, the low bits out)."""
     if not 1 <= bits <= 7:
         raise ValueError(f"shift1 amount {bits} outside 1..7")
-    _charge("shift1", _COST["shift1"])
+    charge("shift1")
     a32 = a.astype(I32)
     if left:
         return _u8((a32 << bits) | carry_in), (a32 >> (8 - bits)).astype(U8)
@@ -222,7 +236,7 @@ def divstep(rem: np.ndarray, shift_in: np.ndarray, d: np.ndarray, carry: np.ndar
     ``bits`` = 2 the caller guarantees the remainder bytes have a spare top
     bit, so the sign is bit 7 of the result.
     """
-    _charge("divstep", _COST["divstep"])
+    charge("divstep")
     r32 = rem.astype(I32)
     shifted = ((r32 << bits) | shift_in) & 0xFF
     dd = np.where(subtract.astype(bool), (~d.astype(I32)) & 0xFF, d)
@@ -252,7 +266,7 @@ def sqrtstep(rem: np.ndarray, shift_in: np.ndarray, root: np.ndarray, root_below
     (bit 7 of the result; the caller keeps a spare top bit in the remainder).
     Returns (result byte, carry out or flag, the two bits shifted out).
     """
-    _charge("divstep", _COST["divstep"])
+    charge("divstep")
     r32 = rem.astype(I32)
     shifted = ((r32 << 2) | shift_in) & 0xFF
     if low:
@@ -268,7 +282,7 @@ def sqrtstep(rem: np.ndarray, shift_in: np.ndarray, root: np.ndarray, root_below
     return _u8(t), (t >> 8).astype(U8), out_bits
 
 
-# -- enable-masked forms (appended for the float microcode) --------------------
+# -- enable-masked forms --------------------------------------------------------
 # Seed 5.1: every PE has "an enable flag indicating the active processors"; a
 # disabled PE computes but does not write.  So "if (f) x = op(x, ...)" on the
 # array is the plain instruction issued with the enable flag loaded from ``f``:
@@ -287,85 +301,32 @@ def _blend(en: np.ndarray, new: np.ndarray, old: np.ndarray) -> np.ndarray:
 
 def move_masked(en: np.ndarray, src: np.ndarray, dst: np.ndarray) -> np.ndarray:
     """``dst = src`` in enabled lanes (a ``move``: 1 read + 1 write)."""
-    _charge("move", _COST["move"])
+    charge("move")
     return _blend(en, src, dst)
 
 
 def or_masked(en: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``a |= b`` in enabled lanes (a ``logic`` op: 2 reads + 1 write)."""
-    _charge("logic", _COST["logic"])
+    charge("logic")
     return _blend(en, a | b, a)
 
 
 def sub_masked(en: np.ndarray, a: np.ndarray, b: np.ndarray, borrow: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray]:
     """``a -= b + borrow`` in enabled lanes (a ``sub``); returns (byte, borrow out)."""
-    _charge("sub", _COST["sub"])
+    charge("sub")
     t = a.astype(np.int16) - b - borrow
     return _blend(en, t.astype(U8), a), (t < 0).view(U8)
-
-
-# -- word-wide forms: one call = one chain of byte micro-ops ---------------------
-# Each function below is exactly ``len(word)`` of the byte micro-op it names
-# (same results, same carries, same cycles: ``len(word)`` times the entry),
-# computed in one numpy pass over the bytes to cut Python overhead.
-def move_masked_word(en: np.ndarray, src: list, dst: list) -> list:
-    """``move_masked`` of each byte pair (``len(dst)`` moves)."""
-    _charge("move", len(dst) * _COST["move"])
-    m = np.negative(en.astype(U8, copy=False))
-    return [d ^ ((s ^ d) & m) for s, d in zip(src, dst)]
-
-
-def shift1_masked_word(en: np.ndarray, word: list, carry_in: np.ndarray, left: bool = True,
-                       bits: int = 1) -> tuple[list, np.ndarray]:
-    """A ``shift1`` chain written only in enabled lanes, through all bytes of
-    ``word`` (low byte first for a left shift, high byte first for a right
-    shift; each 1 read + 1 write): returns (bytes, the bits that leave the last
-    byte, for every lane)."""
-    rows, carry = shift1_masked_rows(en, np.stack([w.astype(U8, copy=False) for w in word]),
-                                     carry_in, left, bits)
-    return list(rows), carry
-
-
-def compare_chain(a: list, b: list, borrow: np.ndarray) -> np.ndarray:
-    """``compare`` chained from the low byte up (``len(a)`` compares): the
-    final borrow, i.e. 1 where the unsigned multi-byte ``a < b`` (or equal and
-    ``borrow``)."""
-    _charge("compare", len(a) * _COST["compare"])
-    if a and borrow is _FLAG_CACHE.get((0, borrow.shape[0])):
-        c = a[0] < b[0]                    # borrow-in 0: skip the equality term
-        a, b = a[1:], b[1:]
-    else:
-        c = borrow.view(bool) if borrow.dtype == U8 else borrow.astype(bool)
-    for x, y in zip(a, b):
-        c = (x < y) | ((x == y) & c)
-    return c.view(U8)
 
 
 def sqrt_setup() -> None:
     """The fixed per-operation cost of a fixed-point square root (a calibrated
     entry of the cost table: see ``fixedfloat.costs``).  Touches no data."""
-    _charge("sqrt_setup", _COST["sqrt_setup"])
+    charge("sqrt_setup")
 
 
-def select_word(flag: np.ndarray, a: list, b: list) -> list:
-    """``select`` of each byte pair (``len(a)`` selects)."""
-    _charge("select", len(a) * _COST["select"])
-    m = np.negative(flag.astype(U8, copy=False))
-    return [y ^ ((x ^ y) & m) for x, y in zip(a, b)]
 
-
-def add_chain(a: list, b: list, carry: np.ndarray) -> tuple[list, np.ndarray]:
-    """``add`` chained from the low byte up (``len(a)`` adds): (bytes, carry out)."""
-    _charge("add", len(a) * _COST["add"])
-    out, c = [], carry.astype(U16)
-    for x, y in zip(a, b):
-        t = x.astype(U16) + y + c
-        out.append(t.astype(U8))
-        c = t >> 8
-    return out, c.astype(U8)
-
-
+# -- shared read-only constants --------------------------------------------------
 # Shared read-only constants: a flag or immediate that the PE re-creates for
 # 1 cycle each time is the same array every time (nothing ever writes one).
 _FLAG_CACHE: dict = {}
@@ -385,84 +346,20 @@ def _shared(cache: dict, value: int, lanes: int) -> np.ndarray:
 def flag_set(value: int, lanes: int) -> np.ndarray:
     """``flag_const``: set (1) or clear (0) the carry flag in every lane (1
     cycle), returning a shared read-only array (callers never write flags)."""
-    _charge("flag", _COST["flag"])
+    charge("flag")
     return _shared(_FLAG_CACHE, 1 if value else 0, lanes)
 
-
-def xor_word(a: list, b: np.ndarray) -> list:
-    """``xor`` of each byte of ``a`` with the byte ``b`` (``len(a)`` logic ops)."""
-    _charge("logic", len(a) * _COST["logic"])
-    return [x ^ b for x in a]
-
-
-def bits_of(a: np.ndarray, nbits: int) -> list:
-    """The low ``nbits`` bits of ``a`` as flags, low bit first: what a chain of
-    ``nbits`` right shifts by one through the carry (``shift1``) peels off."""
-    _charge("shift1", nbits * _COST["shift1"])
-    a = a.astype(U8, copy=False)
-    return [(a >> U8(i)) & U8(1) for i in range(nbits)]
-
-
-def shift1_masked_rows(en: np.ndarray, A: np.ndarray, carry_in: np.ndarray, left: bool = True,
-                       bits: int = 1) -> tuple[np.ndarray, np.ndarray]:
-    """``shift1_masked_word`` on a word held as a 2-D array (bytes x lanes,
-    least significant row first): ``A.shape[0]`` shift1 micro-ops."""
-    if not 1 <= bits <= 7:
-        raise ValueError(f"shift1_masked_rows amount {bits} outside 1..7")
-    _charge("shift1", A.shape[0] * _COST["shift1"])
-    cin = carry_in.astype(U8, copy=False)
-    if left:
-        out = A >> U8(8 - bits)
-        Y = A * U8(1 << bits)
-        Y[1:] |= out[:-1]
-        Y[0] |= cin
-        carry = out[-1]
-    else:
-        out = A & U8((1 << bits) - 1)
-        Y = A >> U8(bits)
-        up = U8(1 << (8 - bits))
-        Y[:-1] |= out[1:] * up
-        Y[-1] |= cin * up
-        carry = out[0]
-    m = np.negative(en.astype(U8, copy=False))
-    Y ^= A
-    Y &= m
-    Y ^= A
-    return Y, carry
-
-
-def move_masked_rows(en: np.ndarray, S: np.ndarray, D: np.ndarray, rows) -> np.ndarray:
-    """``move_masked`` of rows ``rows`` of 2-D words (``len(rows)`` moves):
-    D[i] = S[i] where enabled, for i in rows; other rows of D unchanged."""
-    rows = list(rows)
-    _charge("move", len(rows) * _COST["move"])
-    m = np.negative(en.astype(U8, copy=False))
-    out = D.copy()
-    if rows:
-        lo, hi = rows[0], rows[-1] + 1
-        if rows == list(range(lo, hi)):
-            d = out[lo:hi]
-            d ^= (S[lo:hi] ^ d) & m
-        else:
-            for i in rows:
-                out[i] ^= (S[i] ^ out[i]) & m
-    return out
 
 
 def const_shared(value: int, lanes: int) -> np.ndarray:
     """``const``: broadcast the immediate byte ``value`` (1 cycle: 1 write),
     returning a shared read-only array (callers never write it)."""
-    _charge("const", _COST["const"])
+    charge("const")
     return _shared(_CONST_CACHE, value & 0xFF, lanes)
 
 
-def compare1(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> np.ndarray:
-    """``compare`` of one byte pair (the one-byte ``compare_chain``): 1 where
-    ``a < b + borrow``; a faster path for the float microcode's many single
-    compares (appended by float-cycles-2)."""
-    _charge("compare", _COST["compare"])
-    if a.dtype == U8 and b.dtype == U8 and borrow.dtype == U8:
-        if borrow is _FLAG_CACHE.get((0, borrow.shape[0])):
-            return (a < b).view(U8)
-        return ((a < b) | ((a == b) & borrow.view(bool))).view(U8)
-    return ((a.astype(I32) - b - borrow) < 0).astype(U8)
+
+def is_cleared_flag(f: np.ndarray) -> bool:
+    """True if ``f`` is the shared cleared flag of ``flag_set(0, ...)`` (a chain
+    seeded with it may skip the equality term of its first step)."""
+    return f is _FLAG_CACHE.get((0, f.shape[0]))

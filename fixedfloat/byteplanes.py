@@ -79,3 +79,25 @@ def from_planes(planes: list[np.ndarray], signed: bool) -> np.ndarray:
         bits = 8 * n
         out = np.array([v - (1 << bits) if v >= (1 << (bits - 1)) else v for v in out], dtype=object)
     return out
+
+
+# -- float encodings: 1-D uint64 arrays <-> byte planes ---------------------------
+# (the float microcode's operands and results; read through a little-endian
+# uint64 view and transposed in one copy, so no per-byte shifting)
+_LE64 = np.dtype("<u8")
+
+
+def encoding_planes(bits: np.ndarray, nbytes: int) -> list[np.ndarray]:
+    """The ``nbytes`` low bytes of each uint64 encoding, least significant first."""
+    u = np.ascontiguousarray(bits, dtype=_LE64)
+    return list(u.view(U8).reshape(-1, 8)[:, :nbytes].T.copy())
+
+
+def from_encoding_planes(planes: list[np.ndarray]) -> np.ndarray:
+    """The uint64 encodings whose bytes are ``planes`` (at most 8)."""
+    n, nb = len(planes[0]), len(planes)
+    w = 4 if nb <= 4 else 8
+    out = np.zeros((n, w), U8) if nb < w else np.empty((n, w), U8)
+    for i, p in enumerate(planes):
+        out[:, i] = p
+    return out.view("<u%d" % w).reshape(n).astype(np.uint64)

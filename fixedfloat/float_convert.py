@@ -432,13 +432,8 @@ def _and_const(w: W.Word, mask: int, k: W.Consts) -> W.Word:
     return W.Word(out, False)
 
 
-def _bit(byte: np.ndarray, j: int, k: W.Consts) -> np.ndarray:
-    """Flag = bit j (0..7) of a byte."""
-    return alu.flag_from(byte if j == 0 else alu.funnel(k(0), byte, j))
-
-
 def _word_bit(w: W.Word, j: int, k: W.Consts) -> np.ndarray:
-    return _bit(w.b[j // 8], j % 8, k)
+    return W.bit_flag(w.b[j // 8], j % 8, k)
 
 
 def _ult(a: W.Word, b: W.Word, k: W.Consts) -> np.ndarray:
@@ -499,7 +494,7 @@ def _shr_sticky(w: W.Word, amt: np.ndarray, max_amt: int, k: W.Consts):
     j = 0
     while (1 << j) <= max_amt:
         s = 1 << j
-        f = _bit(amt, j, k)
+        f = W.bit_flag(amt, j, k)
         lost = _low_nonzero(w, min(s, 8 * n), k)
         sticky = alu.flag_or(sticky, alu.flag_and(f, lost))
         w = W.select(f, W.shr(W.Word(w.b, False), s, n, k), w, n, k)

@@ -1,15 +1,25 @@
 """Multi-byte words built from ALU micro-operations (the microcode toolkit).
 
-A ``Word`` is a number in pixel memory: ``nbytes`` byte planes (least
-significant first) and a signedness that says how its top byte extends.
-Every function here is a short, data-independent program of ``alu``
-micro-ops; the fixed- and floating-point microcode is written with them.
+Every function here is a short, data-independent chain of ``fixedfloat.alu``
+micro-ops over several bytes; the fixed-point, floating-point and conversion
+microcode is written with them (``alu`` holds the single-byte micro-ops only).
+Two levels:
+
+* **Byte lists** (the first half): a number is a list of byte planes, least
+  significant first, with no signedness attached -- what the float programs
+  juggle.  ``Consts`` gives a program its constant bytes.  The *fused chains*
+  (``add_chain``, ``compare_chain``, ``select_word``, ``move_masked_word``,
+  ``shift1_masked_rows``, ...) compute ``n`` byte micro-ops in one numpy pass
+  and charge exactly ``n`` times the micro-op's cost-table entry
+  (``alu.charge``): the same results and cycles as ``n`` separate calls.
+* **Words** (the second half): a ``Word`` is a byte list plus a signedness that
+  says how its top byte extends -- what the fixed-point programs use.
 
 Conventions
 -----------
-* Arithmetic is modulo ``256**nbytes`` of the result; operands shorter than
-  the result are sign- or zero-extended (one ``alu.sign`` or ``alu.const``
-  for the extension byte, read as often as needed).
+* Arithmetic is modulo ``256**nbytes`` of the result; Word operands shorter
+  than the result are sign- or zero-extended (one ``alu.sign`` or
+  ``alu.const`` for the extension byte, read as often as needed).
 * Whole-byte shifts cost nothing (the program just addresses other bytes);
   a sub-byte constant shift costs one ``alu.funnel`` per result byte.
 * Flags are uint8 0/1 arrays per lane.
@@ -23,6 +33,9 @@ import numpy as np
 
 from . import alu
 from .byteplanes import from_planes, to_planes
+
+U8 = np.uint8
+U16 = np.uint16
 
 
 @dataclass(slots=True)
@@ -53,7 +66,10 @@ def value(w: Word) -> np.ndarray:
 
 
 class Consts:
-    """Constant bytes of one program, each written once (``alu.const``)."""
+    """Constant bytes of one program, each written once (``alu.const``: 1 cycle
+    the first time a value is asked for), as shared read-only arrays: ``k(v)``
+    is the byte ``v``; ``k.word(v, n)`` the ``n`` bytes of ``v``; ``k.f0()`` /
+    ``k.f1()`` a cleared / set carry flag (one ``flag`` cycle each call)."""
 
     def __init__(self, lanes: int):
         self.lanes = lanes
@@ -62,13 +78,263 @@ class Consts:
     def __call__(self, v: int) -> np.ndarray:
         v &= 0xFF
         if v not in self._c:
-            self._c[v] = alu.const(v, self.lanes)
+            self._c[v] = alu.const_shared(v, self.lanes)
         return self._c[v]
 
+    def word(self, v: int, nbytes: int) -> list:
+        return [self((v >> (8 * i)) & 0xFF) for i in range(nbytes)]
 
+    def f0(self) -> np.ndarray:
+        return alu.flag_set(0, self.lanes)
+
+    def f1(self) -> np.ndarray:
+        return alu.flag_set(1, self.lanes)
+
+
+# == byte lists ================================================================
+# -- fused chains: one call = n byte micro-ops (same results, carries and cycles) --
+def move_masked_word(en: np.ndarray, src: list, dst: list) -> list:
+    """``move_masked`` of each byte pair (``len(dst)`` moves)."""
+    alu.charge("move", len(dst))
+    m = np.negative(en.astype(U8, copy=False))
+    return [d ^ ((s ^ d) & m) for s, d in zip(src, dst)]
+
+
+def shift1_masked_word(en: np.ndarray, word: list, carry_in: np.ndarray, left: bool = True,
+                       bits: int = 1) -> tuple[list, np.ndarray]:
+    """A ``shift1`` chain written only in enabled lanes, through all bytes of
+    ``word`` (low byte first for a left shift, high byte first for a right
+    shift; each 1 read + 1 write): returns (bytes, the bits that leave the last
+    byte, for every lane)."""
+    rows, carry = shift1_masked_rows(en, np.stack([w.astype(U8, copy=False) for w in word]),
+                                     carry_in, left, bits)
+    return list(rows), carry
+
+
+def compare_chain(a: list, b: list, borrow: np.ndarray) -> np.ndarray:
+    """``compare`` chained from the low byte up (``len(a)`` compares): the
+    final borrow, i.e. 1 where the unsigned multi-byte ``a < b`` (or equal and
+    ``borrow``)."""
+    alu.charge("compare", len(a))
+    if a and alu.is_cleared_flag(borrow):
+        c = a[0] < b[0]                    # borrow-in 0: skip the equality term
+        a, b = a[1:], b[1:]
+    else:
+        c = borrow.view(bool) if borrow.dtype == U8 else borrow.astype(bool)
+    for x, y in zip(a, b):
+        c = (x < y) | ((x == y) & c)
+    return c.view(U8)
+
+
+def select_word(flag: np.ndarray, a: list, b: list) -> list:
+    """``select`` of each byte pair (``len(a)`` selects)."""
+    alu.charge("select", len(a))
+    m = np.negative(flag.astype(U8, copy=False))
+    return [y ^ ((x ^ y) & m) for x, y in zip(a, b)]
+
+
+def add_chain(a: list, b: list, carry: np.ndarray) -> tuple[list, np.ndarray]:
+    """``add`` chained from the low byte up (``len(a)`` adds): (bytes, carry out)."""
+    alu.charge("add", len(a))
+    out, c = [], carry.astype(U16)
+    for x, y in zip(a, b):
+        t = x.astype(U16) + y + c
+        out.append(t.astype(U8))
+        c = t >> 8
+    return out, c.astype(U8)
+
+
+def xor_word(a: list, b: np.ndarray) -> list:
+    """``xor`` of each byte of ``a`` with the byte ``b`` (``len(a)`` logic ops)."""
+    alu.charge("logic", len(a))
+    return [x ^ b for x in a]
+
+
+def bits_of(a: np.ndarray, nbits: int) -> list:
+    """The low ``nbits`` bits of ``a`` as flags, low bit first: what a chain of
+    ``nbits`` right shifts by one through the carry (``shift1``) peels off."""
+    alu.charge("shift1", nbits)
+    a = a.astype(U8, copy=False)
+    return [(a >> U8(i)) & U8(1) for i in range(nbits)]
+
+
+def shift1_masked_rows(en: np.ndarray, A: np.ndarray, carry_in: np.ndarray, left: bool = True,
+                       bits: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """``shift1_masked_word`` on a word held as a 2-D array (bytes x lanes,
+    least significant row first): ``A.shape[0]`` shift1 micro-ops."""
+    if not 1 <= bits <= 7:
+        raise ValueError(f"shift1_masked_rows amount {bits} outside 1..7")
+    alu.charge("shift1", A.shape[0])
+    cin = carry_in.astype(U8, copy=False)
+    if left:
+        out = A >> U8(8 - bits)
+        Y = A * U8(1 << bits)
+        Y[1:] |= out[:-1]
+        Y[0] |= cin
+        carry = out[-1]
+    else:
+        out = A & U8((1 << bits) - 1)
+        Y = A >> U8(bits)
+        up = U8(1 << (8 - bits))
+        Y[:-1] |= out[1:] * up
+        Y[-1] |= cin * up
+        carry = out[0]
+    m = np.negative(en.astype(U8, copy=False))
+    Y ^= A
+    Y &= m
+    Y ^= A
+    return Y, carry
+
+
+def move_masked_rows(en: np.ndarray, S: np.ndarray, D: np.ndarray, rows) -> np.ndarray:
+    """``move_masked`` of rows ``rows`` of 2-D words (``len(rows)`` moves):
+    D[i] = S[i] where enabled, for i in rows; other rows of D unchanged."""
+    rows = list(rows)
+    alu.charge("move", len(rows))
+    m = np.negative(en.astype(U8, copy=False))
+    out = D.copy()
+    if rows:
+        lo, hi = rows[0], rows[-1] + 1
+        if rows == list(range(lo, hi)):
+            d = out[lo:hi]
+            d ^= (S[lo:hi] ^ d) & m
+        else:
+            for i in rows:
+                out[i] ^= (S[i] ^ out[i]) & m
+    return out
+
+
+
+def sub_chain(a: list, b: list, borrow: np.ndarray) -> tuple[list, np.ndarray]:
+    """``sub`` chained from the low byte up (one per byte pair): (bytes of
+    ``a - b - borrow``, borrow out)."""
+    alu.charge("sub", min(len(a), len(b)))
+    out, c = [], borrow.astype(np.int16)
+    for x, y in zip(a, b):
+        t = x.astype(np.int16) - y - c
+        out.append(t.astype(U8))
+        c = (t < 0).astype(np.int16)
+    return out, c.astype(U8)
+
+
+def select_byte(flag: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """One ``select`` (``a`` where ``flag``, else ``b``) by the fused path."""
+    return select_word(flag, [a], [b])[0]
+
+
+def shift_in(word: list, bit: np.ndarray) -> list:
+    """``word`` shifted left one place with ``bit`` entering at the bottom (a
+    ``shift1`` per byte; the bit leaving the top is dropped)."""
+    out, c = [], bit
+    for x in word:
+        y, c = alu.shift1(x, c, left=True)
+        out.append(y)
+    return out
+
+
+# -- byte-list helpers ------------------------------------------------------------
+def _pairwise(op, f, a, b):
+    """``op(f, a', b')`` on the byte pairs that differ (a byte paired with
+    itself needs no instruction); the other positions keep ``b``'s byte."""
+    idx = [i for i, (x, y) in enumerate(zip(a, b)) if x is not y]
+    out = list(b)
+    if idx:
+        for i, v in zip(idx, op(f, [a[i] for i in idx], [b[i] for i in idx])):
+            out[i] = v
+    return out
+
+
+def select_changed(f: np.ndarray, a: list, b: list) -> list:
+    """``a`` where ``f`` else ``b``, bytewise: one ``select`` per position
+    whose two bytes are not the same array."""
+    return _pairwise(select_word, f, a, b)
+
+
+def move_changed(f: np.ndarray, src: list, dst: list) -> list:
+    """Enable-masked moves ``dst[i] = src[i]`` where ``f``: one ``move`` per
+    position whose two bytes are not the same array."""
+    return _pairwise(move_masked_word, f, src, dst)
+
+
+def less(a: list, b: list, k: Consts) -> np.ndarray:
+    """Flag: unsigned ``a < b`` (a compare chain seeded with a cleared flag)."""
+    return compare_chain(list(a), list(b), k.f0())
+
+
+def or_all(a: list) -> np.ndarray:
+    """OR of all bytes (nonzero iff the number is): ``len(a) - 1`` logic ops."""
+    x = a[0]
+    for y in a[1:]:
+        x = alu.or_(x, y)
+    return x
+
+
+def any_set(a: list, k: Consts) -> np.ndarray:
+    """Flag: the number is nonzero (``0 < or_all(a)``: one compare)."""
+    return alu.compare(k(0), or_all(a), k.f0())
+
+
+def byte_at(a: list, i: int, k: Consts) -> np.ndarray:
+    """Byte ``i`` of ``a``; the constant 0 outside it."""
+    return a[i] if 0 <= i < len(a) else k(0)
+
+
+def shr_bytes(a: list, bits: int, nbytes: int, k: Consts) -> list:
+    """Logical ``a >> bits`` (a constant) as ``nbytes`` bytes; bytes above
+    ``a`` are zero, and a result byte fed only by them costs nothing."""
+    q, r = divmod(bits, 8)
+    out = []
+    for j in range(nbytes):
+        lo, hi = j + q, j + q + 1
+        if r == 0:
+            out.append(byte_at(a, lo, k))
+        elif lo >= len(a):
+            out.append(k(0))
+        else:
+            out.append(alu.funnel(byte_at(a, hi, k), a[lo], r))
+    return out
+
+
+def shl_bytes(a: list, bits: int, nbytes: int, k: Consts) -> list:
+    """``a << bits`` (a constant) as ``nbytes`` bytes (high bits dropped);
+    bytes outside ``a`` are zero, and a result byte fed only by them costs
+    nothing."""
+    q, r = divmod(bits, 8)
+    out = []
+    for j in range(nbytes):
+        hi, lo = j - q, j - q - 1
+        if r == 0:
+            out.append(byte_at(a, hi, k))
+        elif not (0 <= hi < len(a) or 0 <= lo < len(a)):
+            out.append(k(0))
+        else:
+            out.append(alu.funnel(byte_at(a, hi, k), byte_at(a, lo, k), 8 - r))
+    return out
+
+
+def bit_flag(x: np.ndarray, j: int, k: Consts) -> np.ndarray:
+    """Flag = bit ``j`` (0..7) of the byte ``x`` (a funnel, unless j = 0, and a
+    flag load)."""
+    return alu.flag_from(x if j == 0 else alu.funnel(k(0), x, j))
+
+
+def as_rows(word: list, k: Consts) -> tuple[np.ndarray, list]:
+    """A byte list as a 2-D array (bytes x lanes) for the ``*_rows`` chains,
+    and which rows are the constant 0."""
+    return np.stack([w.astype(U8, copy=False) for w in word]), [w is k(0) for w in word]
+
+
+def lt_pow2(a: list, t: int, k: Consts) -> np.ndarray:
+    """Flag: the unsigned number ``a < 2**t`` (0 <= t < 8*len(a)): a compare
+    chain over the bytes from t's byte up."""
+    q, r = divmod(t, 8)
+    return compare_chain(a[q:], [k(1 << r)] + [k(0)] * (len(a) - q - 1), k.f0())
+
+
+# == words =====================================================================
 def const_word(value_: int, nbytes: int, k: Consts, signed: bool = True) -> Word:
     """A word of immediates (one ``const`` per distinct byte value)."""
-    return Word([k((value_ >> (8 * i)) & 0xFF) for i in range(nbytes)], signed)
+    return Word(k.word(value_, nbytes), signed)
 
 
 def ext_byte(w: Word, k: Consts) -> np.ndarray:
@@ -87,22 +353,14 @@ def extend(w: Word, nbytes: int, k: Consts) -> Word:
 def add(a: Word, b: Word, nbytes: int, k: Consts, signed: bool = True) -> Word:
     """``a + b`` modulo ``256**nbytes``."""
     a, b = extend(a, nbytes, k), extend(b, nbytes, k)
-    c = alu.flag_const(0, a.lanes)
-    out = []
-    for x, y in zip(a.b, b.b):
-        s, c = alu.add(x, y, c)
-        out.append(s)
+    out, _ = add_chain(a.b, b.b, alu.flag_const(0, a.lanes))
     return Word(out, signed)
 
 
 def sub(a: Word, b: Word, nbytes: int, k: Consts, signed: bool = True) -> Word:
     """``a - b`` modulo ``256**nbytes``."""
     a, b = extend(a, nbytes, k), extend(b, nbytes, k)
-    c = alu.flag_const(0, a.lanes)
-    out = []
-    for x, y in zip(a.b, b.b):
-        s, c = alu.sub(x, y, c)
-        out.append(s)
+    out, _ = sub_chain(a.b, b.b, alu.flag_const(0, a.lanes))
     return Word(out, signed)
 
 
@@ -128,46 +386,28 @@ def shl(a: Word, bits: int, nbytes: int, k: Consts) -> Word:
     """``a * 2**bits`` modulo ``256**nbytes`` for a constant ``bits`` >= 0."""
     if bits == 0:
         return extend(a, nbytes, k)              # the same micro-ops as the general path
-    q, r = divmod(bits, 8)
+    q = bits // 8
     src = extend(a, max(nbytes - q, 1), k).b if nbytes > q else []
-    out = []
-    for j in range(nbytes):
-        i = j - q
-        if i < 0:
-            out.append(k(0))
-        elif r == 0:
-            out.append(src[i])
-        else:
-            lo = src[i - 1] if i >= 1 else k(0)
-            out.append(alu.funnel(src[i], lo, 8 - r))
-    return Word(out, a.signed)
+    return Word(shl_bytes(src, bits, nbytes, k), a.signed)
 
 
 def shr(a: Word, bits: int, nbytes: int, k: Consts) -> Word:
     """``floor(a / 2**bits)`` (arithmetic for signed, logical for unsigned)
     as ``nbytes`` bytes, for a constant ``bits`` >= 0."""
     q, r = divmod(bits, 8)
-    need = nbytes + q + (1 if r else 0)
-    src = extend(a, need, k).b
-    out = []
-    for j in range(nbytes):
-        i = j + q
-        out.append(src[i] if r == 0 else alu.funnel(src[i + 1], src[i], r))
-    return Word(out, a.signed)
+    src = extend(a, nbytes + q + (1 if r else 0), k).b
+    return Word(shr_bytes(src, bits, nbytes, k), a.signed)
 
 
 def select(flag: np.ndarray, a: Word, b: Word, nbytes: int, k: Consts) -> Word:
     """``a`` where ``flag`` is 1, else ``b`` (enable-masked moves)."""
     a, b = extend(a, nbytes, k), extend(b, nbytes, k)
-    return Word([alu.select(flag, x, y) for x, y in zip(a.b, b.b)], a.signed or b.signed)
+    return Word(select_word(flag, a.b, b.b), a.signed or b.signed)
 
 
 def or_bytes(w: Word) -> np.ndarray:
     """OR of all bytes of ``w`` (nonzero iff ``w`` is nonzero)."""
-    acc = w.b[0]
-    for x in w.b[1:]:
-        acc = alu.or_(acc, x)
-    return acc
+    return or_all(w.b)
 
 
 def nonzero(w: Word, k: Consts) -> np.ndarray:

@@ -28,7 +28,7 @@ from typing import Callable
 import numpy as np
 
 import fixedfloat as ff
-from fixedfloat import Fixed, FixedFormat, Float, FloatFormat, alu
+from fixedfloat import Fixed, FixedFormat, Float, FloatFormat, alu, words
 from fixedfloat import floating as _fl
 from fixedfloat.byteplanes import to_planes
 from fixedfloat.costs import CLOCK_HZ, cycles_to_us
@@ -630,7 +630,7 @@ def _indexed_load(ins: IndexedLoad, region: Region) -> None:
     out = [alu.const(0, region.lanes) for _ in range(ins.elem_bytes)]
     for k, flag in enumerate(flags):
         src = region.planes(ins.base + k * ins.elem_bytes, ins.elem_bytes)
-        out = alu.select_word(flag, src, out)
+        out = words.select_word(flag, src, out)
     region.write_planes(ins.dst, out)
 
 
@@ -642,7 +642,7 @@ def _indexed_store(ins: IndexedStore, region: Region) -> None:
         at = ins.base + k * ins.elem_bytes
         flag = alu.flag_and(flag, region.enable)
         old = region.planes(at, ins.elem_bytes)
-        region.write_planes(at, alu.select_word(flag, src, old), masked=False)
+        region.write_planes(at, words.select_word(flag, src, old), masked=False)
 
 
 @register(FixedMathCall)
