@@ -2,7 +2,7 @@
 
 Every cycle the library reports comes from this table: the microcode engine
 charges these entries as it runs, and the fast engine charges the totals the
-microcode produced (see ``fixedfloat.dispatch``).  No other module writes a
+microcode produced (see ``fixedfloat.engine.dispatch``).  No other module writes a
 cycle count.
 
 The cost rule
@@ -61,8 +61,9 @@ functions, shaders -- is a prediction of this table.
 
 from __future__ import annotations
 
-#: PE clock.  The paper does not state it; 100 MHz is the working assumption
-#: (DESIGN.md): it makes Table 2's 16-bit add exactly 7 cycles.
+#: PE clock.  The paper does not state it; 100 MHz is the working assumption (the
+#: README's "fixedfloat: the processing element"): with the cost rule above it makes
+#: Table 2's 16-bit add exactly 7 cycles.
 CLOCK_HZ = 100_000_000
 
 #: Cycles per micro-operation.  Key: micro-op name used by ``fixedfloat.alu``.

@@ -242,12 +242,13 @@ _MC_BIN = {"add": _mc.add, "sub": _mc.sub, "mul": _mc.mul, "div": _mc.div}
 _FAST_BIN = {"add": _fast.add, "sub": _fast.sub, "mul": _fast.mul, "div": _fast.div}
 
 
-def _native_type(fmt: FloatFormat, mode: str, ftz: bool):
-    """numpy float type whose hardware ops are this format's ops in this mode
-    (binary32 / binary64, half_even, no flush-to-zero), else None."""
-    if mode != "half_even" or ftz:
-        return None
-    return _NATIVE.get(fmt)
+def _native_type(fmt: FloatFormat, mode: str, ftz: bool, op: str = "add"):
+    """numpy float type whose hardware ops are this format's ops in this mode, when
+    ``float_fast.path_for`` (the one fast-path choice) picks a native path, else None."""
+    return _NATIVE_PATHS.get(_fast.path_for(op, fmt, mode, ftz))
+
+
+_NATIVE_PATHS = {"native32": np.float32, "native64": np.float64}
 
 
 _NATIVE = {FLOAT32: np.float32, FLOAT64: np.float64}
@@ -267,7 +268,7 @@ def _binary(op, a: Float, b: Float) -> Float:
     fmt, mode, ftz = a.fmt, current_rounding(), _ftz[-1]
     pa, pb = a._bits, b._bits
     shape = pa.shape if pa.shape == pb.shape else np.broadcast_shapes(pa.shape, pb.shape)
-    ft = _native_type(fmt, mode, ftz)
+    ft = _native_type(fmt, mode, ftz, op)
 
     def mc(p, q):
         x, y = _flat_bits(p, q)
@@ -341,7 +342,7 @@ def _unary(op, a: Float, mode=None) -> Float:
     mc = {"sqrt": lambda p: _mc.sqrt(p, fmt, mode, ftz),
           "neg": lambda p: _mc.neg(p, fmt), "abs": lambda p: _mc.abs_(p, fmt),
           "rint": lambda p: _mc.rint(p, fmt, mode, ftz)}[op]
-    ft = _native_type(fmt, mode, ftz)
+    ft = _native_type(fmt, mode, ftz, op)
     dt = fmt.bits_dtype
     if op == "sqrt" and ft is not None:
         def fa(p):
