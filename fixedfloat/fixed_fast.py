@@ -14,7 +14,7 @@ from functools import lru_cache
 import numpy as np
 
 from .fixed_format import FixedFormat
-from .rounding import round_shift_right
+from .rounding import may_increment, round_shift_right
 
 _SAFE_BITS = 62
 
@@ -72,7 +72,7 @@ def finish(v: np.ndarray, lo: int, hi: int, e: int, out: FixedFormat,
     s = e - out.exp
     if s > 0:
         v = round_shift_right(v, s, rounding)
-        lo, hi = lo >> s, (hi >> s) + (0 if rounding == "down" else 1)
+        lo, hi = lo >> s, (hi >> s) + may_increment(rounding, floor=True)
     elif s < 0:
         lo, hi = lo << -s, hi << -s
         if v.dtype != object and not (-(1 << 62) <= lo and hi < (1 << 62)):

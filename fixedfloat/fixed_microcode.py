@@ -17,6 +17,7 @@ from functools import lru_cache
 import numpy as np
 
 from . import alu
+from . import rounding as R
 from . import words as W
 from .fixed_format import FixedFormat, bits_for
 from .byteplanes import from_planes
@@ -82,8 +83,10 @@ def _wrap_top(w: Word, out: FixedFormat, k: W.Consts) -> Word:
 
 def _round_increment(x: Word, s: int, floor_lsb: np.ndarray, signed: bool, mode: str,
                      k: W.Consts) -> np.ndarray | None:
-    """The flag that rounds ``floor(x / 2**s)`` to ``mode`` (None: never)."""
-    if mode == "down":
+    """The flag that rounds ``floor(x / 2**s)`` to ``mode`` (None: never):
+    ``rounding.micro_increment`` in floor form, from the round bit (bit s-1)
+    and the sticky of the bits below it."""
+    if not R.may_increment(mode, floor=True):
         return None
     lanes = x.lanes
     g = alu.flag_from(W.shr(x, s - 1, 1, k).b[0])                  # guard: bit s-1
@@ -97,17 +100,8 @@ def _round_increment(x: Word, s: int, floor_lsb: np.ndarray, signed: bool, mode:
     else:
         sticky = alu.flag_const(0, lanes)
     neg = W.negative(x) if signed else alu.flag_const(0, lanes)
-    if mode == "up":
-        return alu.flag_or(g, sticky)
-    if mode == "zero":
-        return alu.flag_and(neg, alu.flag_or(g, sticky))
-    if mode == "half_up":
-        return g
-    if mode == "half_even":
-        return alu.flag_and(g, alu.flag_or(sticky, alu.flag_from(floor_lsb)))
-    if mode == "half_away":
-        return alu.flag_and(g, alu.flag_or(sticky, alu.flag_not(neg)))
-    raise ValueError(f"unknown rounding mode {mode!r}")
+    return R.micro_increment(mode, R.RoundSticky(g, sticky), neg, lambda: alu.flag_from(floor_lsb),
+                             floor=True)
 
 
 @lru_cache(maxsize=4096)
@@ -118,7 +112,7 @@ def _cast_plan(lo: int, hi: int, exp: int, out: FixedFormat, rounding: str, over
     if s <= 0:
         lo, hi = lo << -s, hi << -s
     else:
-        lo, hi = lo >> s, (hi >> s) + (1 if rounding != "down" else 0)
+        lo, hi = lo >> s, (hi >> s) + R.may_increment(rounding, floor=True)
     nb = (bits_for(lo, hi, lo < 0) + 7) // 8
     if overflow == "wrap":
         nb = min(nb, out.nbytes)

@@ -55,6 +55,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import alu
+from . import rounding as R
 from . import float_fast as _ff
 from . import words as W
 from .engine import dispatch
@@ -68,7 +69,6 @@ __all__ = ["to_fixed", "from_fixed", "ldexp", "frexp", "FREXP_EXP_FORMAT", "N_LI
 
 U64 = np.uint64
 I64 = np.int64
-NEAREST = ("half_even", "half_away", "half_up")
 
 #: Format of frexp's exponent.
 FREXP_EXP_FORMAT = FixedFormat(16, 0)
@@ -98,22 +98,9 @@ def _bitlen_u64(x: np.ndarray) -> np.ndarray:
 def _round_inc(q, rem, half, s, neg, mode):
     """Rounding increment (bool) of ``q`` = floor(mag / 2**s), ``rem`` the
     dropped bits, ``half`` = 2**(s-1) (for s > 0), magnitude of a value with
-    sign ``neg``."""
-    inexact = rem != 0
-    pos = s > 0
-    above = pos & (rem > half)
-    tie = pos & (rem == half) & inexact
-    if mode == "zero":
-        return np.zeros(q.shape, bool)
-    if mode == "down":
-        return inexact & neg
-    if mode == "up":
-        return inexact & ~neg
-    if mode == "half_even":
-        return above | (tie & ((q & 1) == 1))
-    if mode == "half_away":
-        return above | tie
-    return above | (tie & ~neg)          # half_up
+    sign ``neg`` (``rounding.increment``, magnitude form)."""
+    rnd = (s > 0) & (rem >= half)
+    return R.increment(mode, neg, (q & 1) == 1, rnd, (rem - np.where(rnd, half, 0)) != 0)
 
 
 def _int_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
@@ -209,10 +196,10 @@ def _int_frexp(bits, fmt: FloatFormat, mode, ftz):
 #   underflow, which only matters where floor / ceil would see a zero
 #   (handled where it is done);
 # * floor / ceil / trunc / rint of a float are exact, and so is a - floor(a)
-#   for a >= 0 (Sterbenz), which the half_away / half_up rules compare with 1/2;
+#   for a >= 0 (Sterbenz), which the other modes' rule (``rounding.increment``)
+#   reads the round and sticky bits from;
 # * float64 -> float32 (cvtsd2ss) is one correctly rounded (nearest-even)
-#   step; the directed and half_away / half_up modes then move to the
-#   neighbour (np.nextafter) decided by exact float64 comparisons.
+#   step, so binary32 results in the other modes take the int64 path.
 #
 # Lanes the native arithmetic cannot do exactly (NaN, inf, out-of-range
 # to_fixed results, fixed values of more than 53 bits) are recomputed by the
@@ -220,7 +207,6 @@ def _int_frexp(bits, fmt: FloatFormat, mode, ftz):
 _NATIVE = {FLOAT32: np.float32, FLOAT64: np.float64}
 _EXP_LIMIT = 900
 _F32_MIN_NORMAL = 2.0 ** -126
-_F32_OVER_TIE = 2.0 ** 128 - 2.0 ** 103      # midway between max binary32 and 2**128
 
 
 def _native_view(bits, fmt: FloatFormat):
@@ -239,16 +225,15 @@ _NATIVE_ROUND = {"zero": np.trunc, "down": np.floor, "up": np.ceil, "half_even":
 
 def _round_native(v, mode, in_place=False):
     """``v`` (float array) rounded to integers in ``mode``; exact (inf, NaN
-    kept).  ``in_place``: ``v`` may be overwritten."""
+    kept).  ``in_place``: ``v`` may be overwritten.  The CPU rounds in the
+    modes it has (``_NATIVE_ROUND``); the others apply ``rounding.increment``
+    to the truncated magnitude."""
     if mode in _NATIVE_ROUND:
         return _NATIVE_ROUND[mode](v, out=v if in_place else None)
     a = np.abs(v)
     f = np.floor(a)
     d = a - f                                   # exact: the fraction of |v|
-    if mode == "half_away":
-        inc = d >= 0.5
-    else:                                       # half_up: ties toward +inf
-        inc = np.where(v < 0, d > 0.5, d >= 0.5)
+    inc = R.increment(mode, v < 0, np.fmod(f, 2) == 1, d >= 0.5, (d != 0) & (d != 0.5))
     return np.copysign(f + inc, v)
 
 
@@ -271,9 +256,10 @@ def _native_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, f
         v = x.astype(np.float64, copy=False)
         if out.exp:
             v = v * (2.0 ** out.exp)
-        if src == FLOAT64 and out.exp < 0 and mode in ("up", "down"):
+        if src == FLOAT64 and out.exp < 0 and R.directed(mode):
             # an underflow to zero would lose the sign of the rounding; 0 and
-            # +-1 are then the only results: use the unscaled value (|x| < 1)
+            # +-1 are then the only results, and a directed mode picks one by
+            # sign and exactness alone: use the unscaled value (|x| < 1)
             v = np.where(v == 0, x, v)
     r = _round_native(v, mode, in_place=v is not x)
     s, signed = out.size, out.signed
@@ -313,32 +299,16 @@ def _native_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, f
     return raw.view(U64) if _fixed_raw_dtype(out) is U64 else raw
 
 
-def _f64_to_f32(v, mode, ftz):
-    """float64 values (exact; +-inf allowed, no NaN) rounded once to binary32 in
-    ``mode`` (``ftz``: results below 2**-126 after rounding with an unbounded
-    exponent become signed zeros), as float32."""
+def _f64_to_f32(v, ftz):
+    """float64 values (exact; +-inf allowed, no NaN) rounded once to binary32,
+    nearest-even (``ftz``: results below 2**-126 after rounding with an
+    unbounded exponent become signed zeros), as float32."""
     y = v.astype(np.float32)                                  # nearest-even
-    if mode != "half_even":
-        yd = y.astype(np.float64)
-        if mode == "down":
-            y = np.where(yd > v, np.nextafter(y, np.float32(-np.inf)), y)
-        elif mode == "up":
-            y = np.where(yd < v, np.nextafter(y, np.float32(np.inf)), y)
-        elif mode == "zero":
-            y = np.where(np.abs(yd) > np.abs(v), np.nextafter(y, np.float32(0)), y)
-        else:
-            d = v - yd                                        # exact (Sterbenz)
-            n = np.nextafter(y, np.where(d > 0, np.float32(np.inf), np.float32(-np.inf)))
-            tie = (d != 0) & (n.astype(np.float64) - v == d)  # v midway between y and n
-            pick = tie & ((np.abs(n) > np.abs(y)) if mode == "half_away" else (n > y))
-            y = np.where(pick, n, y)
-            if mode == "half_up":   # the tie between -max and -2**128 goes to -max
-                y = np.where(v == -_F32_OVER_TIE, np.float32(-np.finfo(np.float32).max), y)
     if ftz:
         tiny = np.flatnonzero(np.abs(v) < _F32_MIN_NORMAL)
         if tiny.size:
             vt = v[tiny]
-            yt = _f64_to_f32(vt * 2.0 ** 64, mode, False)     # exponent unbounded
+            yt = _f64_to_f32(vt * 2.0 ** 64, False)           # exponent unbounded
             keep = np.abs(yt) >= np.float32(_F32_MIN_NORMAL * 2.0 ** 64)
             y = np.array(y, copy=True)
             y[tiny] = np.where(keep, np.copysign(np.float32(_F32_MIN_NORMAL), vt),
@@ -360,7 +330,7 @@ def _native_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
     if dst == FLOAT64:
         out = v.view(U64)                       # exact: no rounding
     else:
-        out = _f64_to_f32(v, mode, ftz).view(np.uint32)
+        out = _f64_to_f32(v, ftz).view(np.uint32)
     if bad is not None:
         out = _fix_lanes(out, bad, lambda i: _int_from_fixed(raw[i], src, dst, mode, ftz))
     return out
@@ -370,11 +340,11 @@ def _native_ldexp(bits, n, fmt: FloatFormat, mode, ftz):
     x = _native_view(bits, fmt)
     if ftz:
         x = _flush_native(x, fmt)
-    if mode == "half_even" and not ftz:
-        y = np.ldexp(x, n.astype(np.int32))     # C ldexp: correctly rounded
+    if not ftz:
+        y = np.ldexp(x, n.astype(np.int32))     # C ldexp: correctly rounded (nearest-even)
     else:                                       # binary32 only
         k = np.clip(n.astype(np.int32), -400, 400)     # beyond, every result saturates
-        y = _f64_to_f32(np.ldexp(x.astype(np.float64), k), mode, ftz)
+        y = _f64_to_f32(np.ldexp(x.astype(np.float64), k), ftz)
     y = y.view(fmt.bits_dtype)
     nan = np.isnan(x)
     if nan.any():
@@ -400,14 +370,14 @@ def _fast_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz
 
 
 def _fast_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
-    if dst in _NATIVE and abs(src.exp) <= _EXP_LIMIT:
+    if dst in _NATIVE and abs(src.exp) <= _EXP_LIMIT and (dst == FLOAT64 or mode == "half_even"):
         with np.errstate(all="ignore"):
             return _native_from_fixed(raw, src, dst, mode, ftz)
     return _int_from_fixed(raw, src, dst, mode, ftz)
 
 
 def _fast_ldexp(bits, n, fmt: FloatFormat, mode, ftz):
-    if fmt == FLOAT32 or (fmt == FLOAT64 and mode == "half_even" and not ftz):
+    if mode == "half_even" and (fmt == FLOAT32 or (fmt == FLOAT64 and not ftz)):
         with np.errstate(all="ignore"):
             return _native_ldexp(bits, n, fmt, mode, ftz)
     return _int_ldexp(bits, n, fmt, mode, ftz)
@@ -522,21 +492,6 @@ def _normalise(w: W.Word, e: W.Word, k: W.Consts, max_lz: int):
     return W.Word(w.b, False), e
 
 
-def _increment_flag(lsb, rnd, stk, sf, mode, lanes):
-    if mode == "zero":
-        return alu.flag_const(0, lanes)
-    if mode == "half_away":
-        return rnd
-    inexact = alu.flag_or(rnd, stk)
-    if mode == "down":
-        return alu.flag_and(inexact, sf)
-    if mode == "up":
-        return alu.flag_and(inexact, alu.flag_not(sf))
-    if mode == "half_even":
-        return alu.flag_and(rnd, alu.flag_or(stk, lsb))
-    return alu.flag_and(rnd, alu.flag_or(stk, alu.flag_not(sf)))       # half_up
-
-
 def _round_word(T: W.Word, extra_sticky, sf, mode, nbytes, k):
     """``T`` holds the magnitude times 4 (bit 1: round bit, bit 0: sticky);
     return it rounded to an integer in ``mode`` (``sf``: the value's sign) as
@@ -546,18 +501,19 @@ def _round_word(T: W.Word, extra_sticky, sf, mode, nbytes, k):
     stk = _word_bit(T, 0, k)
     if extra_sticky is not None:
         stk = alu.flag_or(stk, extra_sticky)
-    inc = _increment_flag(lsb, rnd, stk, sf, mode, T.lanes)
+    # the conversion programs form rnd | stk whenever the rule looks below the round bit
+    # (kept though half_even / half_up do not use it: it is in their cycle counts)
+    inexact = alu.flag_or(rnd, stk) if R.reads_sticky(mode) else None
+    inc = R.micro_increment(mode, R.RoundSticky(rnd, stk, inexact), sf, lsb)
+    if inc is False:
+        inc = alu.flag_const(0, T.lanes)
     return _add_flag(W.shr(W.Word(T.b, False), 2, nbytes, k), inc, k)
 
 
 def _to_inf_flag(sf, mode, lanes):
-    if mode in NEAREST:
-        return alu.flag_const(1, lanes)
-    if mode == "up":
-        return alu.flag_not(sf)
-    if mode == "down":
-        return sf
-    return alu.flag_const(0, lanes)
+    """``rounding.micro_overflow_to_inf`` as a flag (a constant one loaded)."""
+    to_inf = R.micro_overflow_to_inf(mode, sf)
+    return alu.flag_const(int(to_inf), lanes) if isinstance(to_inf, bool) else to_inf
 
 
 def _pack(sf, eb: W.Word, Mn: W.Word, fmt: FloatFormat, mode: str, ftz: bool, k: W.Consts):

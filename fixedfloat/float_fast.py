@@ -37,11 +37,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import rounding as R
 from .float_format import FLOAT32, FLOAT64, FloatFormat
 
 U64 = np.uint64
 I64 = np.int64
-NEAREST = ("half_even", "half_away", "half_up")
 
 
 # -- integer helpers that work on int64 and on object (Python int) arrays ---
@@ -104,7 +104,9 @@ def round_pack(sign, sig, E, sticky, fmt: FloatFormat, mode: str, ftz: bool = Fa
     """Encode ``(-1)**sign * (sig + s) * 2**E`` rounded in ``mode``, where
     ``sig >= 0`` is an integer and ``s`` is 0 if not ``sticky`` else some
     value in (0, 1).  Handles subnormals, overflow (inf or the largest
-    finite, by mode) and exact zeros (signed ``sign``)."""
+    finite, by mode) and exact zeros (signed ``sign``).  The increment and the
+    overflow choice are ``rounding.increment`` / ``overflow_to_inf`` (magnitude
+    form)."""
     dt = object if sig.dtype == object else I64
     m, p = fmt.man_bits, fmt.precision
     sign = np.asarray(sign, I64)
@@ -122,25 +124,10 @@ def round_pack(sign, sig, E, sticky, fmt: FloatFormat, mode: str, ftz: bool = Fa
     half = np.where(s > 0, _one_shl(np.maximum(s - 1, 0), dt), 0)
     if dt is object:
         half = half.astype(object)
-    pos = s > 0
-    above = pos & ((rem > half) | ((rem == half) & sticky & (rem > 0)))
-    tie = pos & (rem == half) & (rem > 0) & ~sticky
-    inexact = (rem != 0) | sticky
+    rnd = (s > 0) & (rem >= half)                  # the round bit (none when nothing is dropped)
+    below = (rem - np.where(rnd, half, 0)) != 0    # dropped bits under it
     neg = sign == 1
-    if mode == "zero":
-        inc = np.zeros(sign.shape, bool)
-    elif mode == "down":
-        inc = inexact & neg
-    elif mode == "up":
-        inc = inexact & ~neg
-    elif mode == "half_even":
-        inc = above | (tie & ((qv & 1) == 1))
-    elif mode == "half_away":
-        inc = above | tie
-    elif mode == "half_up":
-        inc = above | (tie & ~neg)
-    else:
-        raise ValueError(f"unknown rounding mode {mode!r}")
+    inc = R.increment(mode, neg, (qv & 1) == 1, rnd, below | sticky)
     qv = qv + inc.astype(I64)
     carry = qv >= (1 << p)
     qv = np.where(carry, qv >> 1, qv)
@@ -149,8 +136,7 @@ def round_pack(sign, sig, E, sticky, fmt: FloatFormat, mode: str, ftz: bool = Fa
     ef = np.where(qv >= (1 << m), q - qmin + 1, 0)
     frac = qv & ((1 << m) - 1)
     over = ef >= fmt.exp_mask
-    to_inf = (np.full(sign.shape, mode in NEAREST) | ((mode == "up") & ~neg)
-              | ((mode == "down") & neg))
+    to_inf = R.overflow_to_inf(mode, neg)
     out = (ef.astype(U64) << U64(m)) | frac.astype(U64)
     out = np.where(over, np.where(to_inf, U64(fmt.inf_bits), U64(fmt.max_bits)), out)
     if ftz:
@@ -312,7 +298,7 @@ def _binary(op, a, b, fmt, mode, ftz, path):
         res = from_float64(np.where(np.isnan(r), 0.0, r), fmt, mode, ftz)
         if op in ("add", "sub"):   # exact zero sums: +0, or -0 rounding down
             zs = (r == 0) & ~(za & zb & (sa == sb))
-            res = np.where(zs, U64(fmt.sign_bit) if mode == "down" else U64(0), res)
+            res = np.where(zs, U64(fmt.sign_bit) if R.zero_sum_negative(mode) else U64(0), res)
     else:
         res = {"add": _int_add, "sub": _int_add, "mul": _int_mul, "div": _int_div}[op](
             sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz)
@@ -350,7 +336,7 @@ def _int_add(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False):
     S = np.where(neg, -S, S)
     sign = np.where(same, sA, np.where(neg, 1 - sA, sA))
     exact_zero = (S == 0) & ~sticky
-    sign = np.where(exact_zero, np.where(same, sA, 1 if mode == "down" else 0), sign)
+    sign = np.where(exact_zero, np.where(same, sA, 1 if R.zero_sum_negative(mode) else 0), sign)
     return round_pack(sign, S, EA - Dc, sticky, fmt, mode, ftz)
 
 

@@ -50,7 +50,7 @@ from . import float_fast as _fast
 from . import float_microcode as _mc
 from .engine import dispatch
 from .float_format import BFLOAT16, FLOAT16, FLOAT32, FLOAT64, FloatFormat
-from .rounding import check_rounding, current_rounding
+from .rounding import check_rounding, current_rounding, increment
 
 __all__ = ["Float", "FloatFormat", "FLOAT16", "BFLOAT16", "FLOAT32", "FLOAT64",
            "flush_to_zero", "ftz_enabled", "fsqrt", "minimum", "maximum", "floor", "ceil",
@@ -403,11 +403,8 @@ def _rint_int(sign, sig, s, mode, fmt):
     q = _fast._shr(sig, s)
     rem = sig - _fast._shl(q, s)
     half = np.where(s > 0, _fast._one_shl(np.maximum(s - 1, 0), np.int64 if sig.dtype != object else object), 0)
-    neg = sign == 1
-    above, tie, inexact = (rem > half) & (s > 0), (rem == half) & (s > 0) & (rem > 0), rem != 0
-    inc = {"zero": np.zeros(len(sign), bool), "down": inexact & neg, "up": inexact & ~neg,
-           "half_even": above | (tie & ((q & 1) == 1)), "half_away": above | tie,
-           "half_up": above | (tie & ~neg)}[mode]
+    rnd = (s > 0) & (rem >= half)
+    inc = increment(mode, sign == 1, (q & 1) == 1, rnd, (rem - np.where(rnd, half, 0)) != 0)
     n = q + inc.astype(np.int64)
     # n is exact (at most p bits); packing it in ``mode`` matters only where it exceeds the
     # largest finite number (formats whose exponent range ends below 2**(p-1)): overflow,

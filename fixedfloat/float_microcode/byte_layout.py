@@ -51,6 +51,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import alu, words
+from .. import rounding as R_
 from ..byteplanes import encoding_planes
 from ..float_format import FloatFormat
 from .common import Unpacked, aligned, power_steps, step_cap
@@ -296,20 +297,16 @@ def step_count(flags, K):
 
 
 def round_carry(R0, R1, sflag, mode, K):
-    """Carry into the last significand bit: the guard byte R0 rounded by mode."""
-    if mode == "half_even":
-        return alu.compare(K(0x80), R0, alu.flag_from(R1))
-    if mode == "half_away":
-        return alu.compare(K(0x7F), R0, K.f0())
-    if mode == "half_up":
-        return alu.compare(K(0x80), R0, alu.flag_not(sflag))
-    if mode == "zero":
-        return K.f0()
-    nz = alu.compare(K(0), R0, K.f0())
-    return alu.flag_and(nz, sflag if mode == "down" else alu.flag_not(sflag))
+    """Carry into the last significand bit: the guard byte R0 rounded by mode
+    (``rounding.micro_increment`` on a ``GuardByte``; the lsb, bit 0 of R1,
+    is loaded only when the mode reads it; a never-increment is a cleared
+    flag, the packing add chain's carry-in)."""
+    rc = R_.micro_increment(mode, R_.GuardByte(R0, K), sflag, lambda: alu.flag_from(R1))
+    return K.f0() if rc is False else rc
 
 
 def sign_flag(sgn, K):
+    """Flag: the sign byte ``sgn`` (only the sign bit possibly set) is nonzero."""
     return alu.compare(K(0), sgn, K.f0())
 
 
@@ -319,8 +316,9 @@ def _round_and_add(sgn, e1, R, fmt, mode, K):
     the sign, the sign flag or None where the mode does not read it)."""
     nb, m, W = fmt.nbytes, fmt.man_bits, len(R)
     j, r = divmod(m, 8)
-    directed = mode in ("up", "down", "zero", "half_up")
-    sflag = sign_flag(sgn, K) if directed else None
+    # the sign flag, for the modes whose rounding or overflow reads it, and (as the
+    # programs always have: it is in their cycle counts) for "zero", which never rounds up
+    sflag = sign_flag(sgn, K) if R_.reads_sign(mode) or not R_.may_increment(mode) else None
     rc = round_carry(R[0], R[1], sflag, mode, K)
     ext = alu.sign(e1[1]) if nb - j > 3 else K(0)
     ee = list(e1) + [ext]
@@ -364,12 +362,18 @@ def _override(out, sgn, zf, ovf, force_inf, sflag, fmt, mode, K):
     if zf is not None:
         out = words.move_changed(zf, [K(0)] * nb, out)
     inf, mxb = K.word(fmt.inf_bits, nb), K.word(fmt.max_bits, nb)
-    if mode in ("half_even", "half_away"):
+    positive = one = None
+    if sflag is not None:
+        # where the program holds the sign it forms both overflow flags up front, "toward
+        # +inf" and "always" (as it always has: they are in its cycle counts)
+        positive, one = alu.flag_not(sflag), K.f1()
+    to_inf = R_.micro_overflow_to_inf(mode, sflag, positive)
+    if to_inf is True and one is not None:
+        to_inf = one                   # half_up: selected by the set flag
+    if to_inf is True:
         ob = inf
     else:
-        to_inf = {"zero": None, "up": alu.flag_not(sflag), "down": sflag,
-                  "half_up": K.f1()}[mode]
-        to_inf = force_inf if to_inf is None else alu.flag_or(to_inf, force_inf)
+        to_inf = force_inf if to_inf is False else alu.flag_or(to_inf, force_inf)
         ob = words.select_changed(to_inf, inf, mxb)
     out = words.move_changed(ovf, ob, out)
     out[-1] = alu.or_(out[-1], sgn)

@@ -71,6 +71,7 @@ costs no more than the byte-aligned format of the same exponent width.
 from __future__ import annotations
 
 from .. import alu, words
+from .. import rounding as R_
 from ..byteplanes import from_encoding_planes
 from ..words import Consts
 from . import byte_layout as L
@@ -171,7 +172,7 @@ def addsub(a_bits, b_bits, fmt, mode, ftz, negate_b):
         e1 = words.move_changed(zr, [K(0), K(0)], e1)
     sgn = L.sign_of(s_top, fmt, K)
     zs = alu.flag_and(zr, subf)
-    sgn = alu.move_masked(zs, K((1 << tb) if mode == "down" else 0), sgn)
+    sgn = alu.move_masked(zs, K((1 << tb) if R_.zero_sum_negative(mode) else 0), sgn)
     out = L.pack_sum(sgn, e1, R, fmt, mode, ftz, K, zero=zr, spec=spec)
     invalid = alu.flag_and(alu.flag_and(A.sp, B.sp), subf)
     out = L.invalid_out(out, invalid, fmt, K)

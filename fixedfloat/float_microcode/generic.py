@@ -27,14 +27,17 @@ ceil((p+3)/8)`` bytes and a guard field of ``8W - p >= 3`` bits:
   sticky before rounding.  With ``ftz`` both are skipped (that is the cycle
   saving of flush-to-zero) and tiny results (below 2**emin after rounding to
   p bits) become signed zeros.
-* Rounding (``_round_pack``): add a mode-dependent constant below the last
-  significand bit (with the lsb or the sign as carry-in), truncate; carry-out
-  bumps the exponent.  Overflow gives inf or the largest finite number by mode.
+* Rounding (``_round_pack``): the guard field is the discarded part of
+  ``rounding.micro_increment`` (a ``GuardField``: add a mode-dependent
+  constant below the last significand bit, with the lsb or the sign as
+  carry-in, and truncate); carry-out bumps the exponent.  Overflow gives inf
+  or the largest finite number by ``rounding.micro_overflow_to_inf``.
 """
 
 from __future__ import annotations
 
 from .. import alu, words
+from .. import rounding as R_
 from ..byteplanes import encoding_planes, from_encoding_planes
 from ..float_format import FloatFormat
 from ..words import Consts
@@ -135,19 +138,9 @@ def _round_pack(sf, e, R, fmt: FloatFormat, mode: str, ftz: bool, denorm: bool, 
         R = _shr_var(R, amt, K)
         e = words.select_changed(tneg, e, K.word(1, 2))
     lsb = words.bit_flag(R[G // 8], G % 8, K)
-    if mode in ("half_even", "half_away", "half_up"):
-        C = K.word((1 << (G - 1)) - (0 if mode == "half_away" else 1), W)
-        cin = {"half_even": lsb, "half_away": K.f0(), "half_up": None}[mode]
-        if cin is None:
-            cin = alu.flag_not(sf)
-        R, c = words.add_chain(R, C, cin)
-    elif mode in ("up", "down"):
-        f = sf if mode == "down" else alu.flag_not(sf)
-        C = [alu.select(f, x, K(0)) if x is not K(0) else x for x in K.word((1 << G) - 1, W)]
-        R, c = words.add_chain(R, C, K.f0())
-    else:
-        c = None
-    if c is not None:
+    rounded = R_.micro_increment(mode, R_.GuardField(R, G, K), sf, lsb)
+    if rounded is not False:
+        R, c = rounded
         R = R[:-1] + [alu.select(c, K(0x80), R[-1])]
         e, _ = words.add_chain(e, K.word(0, 2), c)
     hb = words.bit_flag(R[-1], 7, K)
@@ -161,12 +154,10 @@ def _round_pack(sf, e, R, fmt: FloatFormat, mode: str, ftz: bool, denorm: bool, 
     frac[hp] = alu.and_(frac[hp], K((1 << (m % 8)) - 1))
     efs = words.shl_bytes(ef, m, nb, K)
     out = [x if y is K(0) else (y if x is K(0) else alu.or_(x, y)) for x, y in zip(frac, efs)]
-    if mode in ("half_even", "half_away", "half_up"):
-        ob = K.word(fmt.inf_bits, nb)
-    elif mode == "zero":
-        ob = K.word(fmt.max_bits, nb)
+    to_inf = R_.micro_overflow_to_inf(mode, sf)
+    if isinstance(to_inf, bool):
+        ob = K.word(fmt.inf_bits if to_inf else fmt.max_bits, nb)
     else:
-        to_inf = alu.flag_not(sf) if mode == "up" else sf
         ob = words.select_changed(to_inf, K.word(fmt.inf_bits, nb), K.word(fmt.max_bits, nb))
     out = words.select_changed(over, ob, out)
     if ftz:
@@ -220,7 +211,7 @@ def addsub(a_bits, b_bits, fmt, mode, ftz, negate_b):
     R, e = _norm_left(R, e, K, cap=not ftz)
     zero = alu.flag_not(words.any_set(R, K))
     zs = alu.flag_and(zero, subf)
-    sf = alu.select(zs, K(1 if mode == "down" else 0), sfB) & 1
+    sf = alu.select(zs, K(int(R_.zero_sum_negative(mode))), sfB) & 1
     out = _round_pack(sf, e, R, fmt, mode, ftz, False, K)
     infb = alu.flag_or(A.inf, B.inf)
     big_bits = put_sign(words.select_changed(swap, B.mag, A.mag), sfB, fmt, K)

@@ -41,6 +41,7 @@ cannot be replaced by an OR-reduction -- but the exponent never becomes a
 from __future__ import annotations
 
 from .. import alu, words
+from .. import rounding as R_
 from ..byteplanes import encoding_planes, from_encoding_planes
 from ..words import Consts
 from .common import Unpacked, product_bytes, spare
@@ -102,19 +103,11 @@ def _overrides(out, pairs, K):
 
 def _raw_round_carry(R0, lsb, st, sflag, mode, K):
     """Round carry from the guard byte R0, the lsb flag, the sticky flag ``st``
-    (None: no bits below the guard byte) and the sign flag."""
-    def orf(a, b):
-        return a if b is None else alu.flag_or(a, b)
-    if mode == "half_even":
-        return alu.compare(K(0x80), R0, orf(lsb, st))
-    if mode == "half_away":
-        return alu.compare(K(0x7F), R0, K.f0())
-    if mode == "half_up":
-        return alu.compare(K(0x80), R0, orf(alu.flag_not(sflag), st))
-    if mode == "zero":
-        return K.f0()
-    nz = alu.compare(K(0), R0, st if st is not None else K.f0())
-    return alu.flag_and(nz, sflag if mode == "down" else alu.flag_not(sflag))
+    (None: no bits below the guard byte) and the sign flag:
+    ``rounding.micro_increment`` on a ``GuardByte`` with a separate sticky (a
+    never-increment is a cleared flag, the packing add chain's carry-in)."""
+    rc = R_.micro_increment(mode, R_.GuardByte(R0, K, sticky=st), sflag, lsb)
+    return K.f0() if rc is False else rc
 
 
 def _raw_product(A, B, fmt, mode, K):
@@ -135,8 +128,7 @@ def _raw_product(A, B, fmt, mode, K):
         st = zero
         for x in acc[:P - 1]:
             st = alu.compare(K(0), x, st)                    # bytes below the guard: sticky
-    directed = mode in ("up", "down", "half_up")
-    sflag = alu.flag_from(sgn) if directed else None
+    sflag = alu.flag_from(sgn) if R_.reads_sign(mode) else None
     rc = _raw_round_carry(R[0], alu.flag_from(R[1]), st, sflag, mode, K)
     return sgn, zero, spec, R, nf, sflag, rc
 
@@ -152,12 +144,12 @@ def _raw_finish(out, tiny, ovf, zero, spec, sgn, sflag, A, B, isnan, fmt, mode, 
     INF = _key_bytes(fmt.inf_bits + raw, nb)
     MAX = _key_bytes(fmt.max_bits + raw, nb)
     pairs = [(zf, ZERO)]
-    if mode in ("half_even", "half_away", "half_up"):
+    to_inf = R_.micro_overflow_to_inf(mode, sflag)
+    if to_inf is True:
         pairs.append((alu.flag_or(ovf, spec), INF))
-    elif mode == "zero":
+    elif to_inf is False:
         pairs += [(ovf, MAX), (spec, INF)]
     else:
-        to_inf = alu.flag_not(sflag) if mode == "up" else sflag
         pairs += [(ovf, MAX), (alu.flag_or(alu.flag_and(ovf, to_inf), spec), INF)]
     out = _overrides(out, pairs, K)
     na, nbn = isnan(A), isnan(B)
