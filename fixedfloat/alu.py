@@ -319,6 +319,14 @@ def sub_masked(en: np.ndarray, a: np.ndarray, b: np.ndarray, borrow: np.ndarray
     return _blend(en, t.astype(U8), a), (t < 0).view(U8)
 
 
+def random(plane: np.ndarray) -> np.ndarray:
+    """The host's per-lane random byte for this operation (stochastic
+    rounding), written into pixel memory: one write (``fixedfloat.rounding``
+    describes the random plane).  Returns it."""
+    charge("random")
+    return plane.astype(U8, copy=False)
+
+
 def sqrt_setup() -> None:
     """The fixed per-operation cost of a fixed-point square root (a calibrated
     entry of the cost table: see ``fixedfloat.costs``).  Touches no data."""

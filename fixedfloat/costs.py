@@ -12,7 +12,9 @@ A PixelFlow processing element (seed 5.1) has 256 bytes of pixel memory, an
 single-ported byte memory: **one cycle per byte read from or written to pixel
 memory**, ALU work overlapped with the accesses, and **one cycle for an
 instruction that touches no memory** (setting the carry flag, loading the
-enable flag).  Under that rule a byte add ``c = a + b`` is 2 reads + 1 write
+enable flag).  A byte the host writes into each PE for one operation (the
+random plane of stochastic rounding, ``fixedfloat.rounding``) is one write.
+Under that rule a byte add ``c = a + b`` is 2 reads + 1 write
 = 3 cycles, and a 16-bit add is 2 * 3 + 1 (clear carry) = 7 cycles, which is
 Table 2's 0.07 us at 100 MHz; the 32-bit add is then 4 * 3 + 1 = 13 cycles
 (0.13 us).  The add rows are thus *explained* by the rule, not fitted.
@@ -84,6 +86,8 @@ MICRO_OP_CYCLES: dict[str, int] = {
     "divstep": 3,    # shift-in + add/subtract one remainder byte: 2 reads + 1 write
     "store": 1,      # write a byte held in the ALU (a multiply row's carry): 1 write
     "flag": 1,       # set/clear the carry flag, or load the enable flag: no memory
+    "random": 1,     # the host writes this op's random byte into each PE (stochastic
+                     # rounding, fixedfloat.rounding): 1 write
     # -- placeholder (neither the rule nor the paper gives it) ---------------
     "texture": 100,  # one texture-memory lookup per PE, issued by sim.isa.TextureLookup;
                      # uncalibrated placeholder: the paper gives no lookup time

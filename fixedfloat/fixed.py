@@ -32,7 +32,7 @@ from .engine import dispatch
 from .fixed_format import (FixedFormat, abs_format, add_format, bits_for, div_format,
                            minmax_format, mod_format, mul_format, neg_format, sqrt_format,
                            sub_format)
-from .rounding import FIXED_DEFAULT_ROUNDING, check_overflow, check_rounding
+from .rounding import FIXED_DEFAULT_ROUNDING, check_overflow, op_rounding, random_for
 
 
 def _raw_dtype(fmt: FixedFormat):
@@ -82,13 +82,13 @@ class Fixed:
 
     @classmethod
     def from_float(cls, x, fmt: FixedFormat, rounding: str = FIXED_DEFAULT_ROUNDING,
-                   overflow: str = "wrap") -> "Fixed":
+                   overflow: str = "wrap", seed: int | None = None) -> "Fixed":
         """The values ``x`` (anything numpy makes float64) rounded to ``fmt``.
 
         Exact: ``x * 2**exp`` is formed exactly and rounded once with
         ``rounding``; out-of-range values wrap or saturate.  NaN raises
         ValueError; +-inf saturates (and raises ValueError with "wrap")."""
-        check_rounding(rounding)
+        rounding = op_rounding(rounding, seed)
         check_overflow(overflow)
         v = np.asarray(x, dtype=np.float64)
         if np.isnan(v).any():
@@ -208,8 +208,8 @@ class Fixed:
         return _cmp(self, other) != 0
 
     def cast(self, fmt: FixedFormat, rounding: str = FIXED_DEFAULT_ROUNDING,
-             overflow: str = "wrap") -> "Fixed":
-        return cast(self, fmt, rounding=rounding, overflow=overflow)
+             overflow: str = "wrap", seed: int | None = None) -> "Fixed":
+        return cast(self, fmt, rounding=rounding, overflow=overflow, seed=seed)
 
     def sqrt(self) -> "Fixed":
         return sqrt(self)
@@ -224,10 +224,12 @@ def _round_scaled(v: np.ndarray, exp: int, rounding: str) -> np.ndarray:
     shift = (e - 53 + exp).astype(np.int64)   # v * 2**exp = mant * 2**shift
     from .rounding import round_shift_right
     out = np.empty(v.shape, dtype=object)
+    noise = random_for(rounding, v.size)                 # "stochastic": each lane's number
     for s in np.unique(shift):
         sel = shift == s
         mm = mant[sel].astype(object)
-        out[sel] = round_shift_right(mm, int(-s), rounding) if s < 0 else mm * (1 << int(s))
+        out[sel] = (round_shift_right(mm, int(-s), rounding, None if noise is None else noise[sel])
+                    if s < 0 else mm * (1 << int(s)))
     return out
 
 
@@ -425,13 +427,15 @@ def shift(a, n: int, left: bool) -> Fixed:
 
 
 def cast(a, fmt: FixedFormat, rounding: str = FIXED_DEFAULT_ROUNDING,
-         overflow: str = "wrap") -> Fixed:
+         overflow: str = "wrap", seed: int | None = None) -> Fixed:
     """``a`` in format ``fmt``: rounded with ``rounding``, out-of-range values
-    wrapped or saturated with ``overflow``."""
+    wrapped or saturated with ``overflow``.  ``seed``: for "stochastic" (else
+    the enclosing ``fixedfloat.rounding("stochastic", seed=...)`` block's
+    stream: ``fixedfloat.rounding.op_rounding``)."""
     a = as_fixed(a)
     if not isinstance(fmt, FixedFormat):
         raise TypeError(f"fmt must be a FixedFormat, got {type(fmt).__name__}")
-    check_rounding(rounding)
+    rounding = op_rounding(rounding, seed)
     check_overflow(overflow)
     fa = a.fmt
     return _run("fixed.cast", (fa, fmt, rounding, overflow),

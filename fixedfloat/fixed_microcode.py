@@ -88,6 +88,9 @@ def _round_increment(x: Word, s: int, floor_lsb: np.ndarray, signed: bool, mode:
     and the sticky of the bits below it."""
     if not R.may_increment(mode, floor=True):
         return None
+    if R.needs_random(mode):
+        return R.micro_increment(mode, R.RoundSticky(None, None, residual=_residual7(x, s, k)),
+                                 None, None, floor=True)
     lanes = x.lanes
     g = alu.flag_from(W.shr(x, s - 1, 1, k).b[0])                  # guard: bit s-1
     nlow = s - 1                                                   # sticky: bits below it
@@ -102,6 +105,16 @@ def _round_increment(x: Word, s: int, floor_lsb: np.ndarray, signed: bool, mode:
     neg = W.negative(x) if signed else alu.flag_const(0, lanes)
     return R.micro_increment(mode, R.RoundSticky(g, sticky), neg, lambda: alu.flag_from(floor_lsb),
                              floor=True)
+
+
+def _residual7(x: Word, s: int, k: W.Consts) -> np.ndarray:
+    """RO7 of the dropped bits s-1..0 of ``x`` as a byte (``rounding.residual7``):
+    bits s-1..s-6 on bits 6..1, bit 0 set iff any of bits s-7..0 is."""
+    if s <= 7:                           # no bit below the sixth: the bits themselves
+        return alu.and_(W.shl(Word(x.b, False), 7 - s, 1, k).b[0], k(0x7F))
+    xe = W.extend(x, max(x.nbytes, (s + 7) // 8 + 1), k)     # dropped bits may lie in the extension
+    j = alu.and_(W.shr(xe, s - 7, 1, k).b[0], k(0x7E))
+    return alu.or_masked(W.any_low_set(xe.b, s - 6, k), j, k(1))
 
 
 @lru_cache(maxsize=4096)

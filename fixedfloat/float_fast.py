@@ -106,7 +106,8 @@ def round_pack(sign, sig, E, sticky, fmt: FloatFormat, mode: str, ftz: bool = Fa
     value in (0, 1).  Handles subnormals, overflow (inf or the largest
     finite, by mode) and exact zeros (signed ``sign``).  The increment and the
     overflow choice are ``rounding.increment`` / ``overflow_to_inf`` (magnitude
-    form)."""
+    form).  For "stochastic" the caller keeps at least six dropped bits above
+    a sticky (``rounding.residual7``)."""
     dt = object if sig.dtype == object else I64
     m, p = fmt.man_bits, fmt.precision
     sign = np.asarray(sign, I64)
@@ -127,7 +128,9 @@ def round_pack(sign, sig, E, sticky, fmt: FloatFormat, mode: str, ftz: bool = Fa
     rnd = (s > 0) & (rem >= half)                  # the round bit (none when nothing is dropped)
     below = (rem - np.where(rnd, half, 0)) != 0    # dropped bits under it
     neg = sign == 1
-    inc = R.increment(mode, neg, (qv & 1) == 1, rnd, below | sticky)
+    # (stochastic: where all of sig is dropped, the residual at its true place, to 7 bits)
+    inc = R.increment(mode, neg, (qv & 1) == 1, rnd, below | sticky,
+                      residual=lambda: R.residual7(rem, np.clip(shift, 0, L + 7), sticky))
     qv = qv + inc.astype(I64)
     carry = qv >= (1 << p)
     qv = np.where(carry, qv >> 1, qv)
@@ -352,15 +355,16 @@ def _normalise(m, E, p):
 
 def _int_div(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False):
     p = fmt.precision
+    g = 1 + R.exact_bits(mode)          # quotient bits kept below p (p + g or p + g + 1 in all)
     ma, Ea = _normalise(ma, Ea, p)
     mb, Eb = _normalise(mb, Eb, p)
     mbs = np.where(mb == 0, 1, mb)
     if ma.dtype == object:
         mbs = mbs.astype(object)
-    num = _shl(ma, np.full(len(ma), p + 2, I64))
+    num = _shl(ma, np.full(len(ma), p + g, I64))
     q = num // mbs
     r = num - q * mbs
-    return round_pack(sa ^ sb, q, Ea - Eb - (p + 2), r != 0, fmt, mode, ftz)
+    return round_pack(sa ^ sb, q, Ea - Eb - (p + g), r != 0, fmt, mode, ftz)
 
 
 def _isqrt(n):
@@ -380,7 +384,9 @@ def _int_sqrt(m, E, fmt, mode, ftz=False):
     odd = (E & 1) == 1
     m = _shl(m, odd.astype(I64))
     E = E - odd
-    k = (p + 4) // 2
+    k = (p + 4) // 2 + R.exact_bits(mode) - 1       # root bits kept below p: k - p/2 or so
+    if m.dtype != object and p + 1 + 2 * k > 62:
+        m = m.astype(object)
     n = _shl(m, np.full(len(m), 2 * k, I64))
     r = _isqrt(n)
     return round_pack(np.zeros(len(m), I64), r, (E - 2 * k) // 2, (r * r) != n, fmt, mode, ftz)

@@ -10,7 +10,8 @@ same, data-independent cycles.
 Semantics (IEEE 754-2008, binary formats):
 
 * ``+ - * /``, ``sqrt``: correctly rounded in the current rounding mode
-  (``fixedfloat.rounding``; default "half_even"; all six modes work).
+  (``fixedfloat.rounding``; default "half_even"; every mode works, "odd" and
+  seeded "stochastic" included).
 * NaN results (x86 SSE rule): the first NaN operand with its quiet bit set;
   an invalid operation (inf-inf, 0*inf, 0/0, inf/inf, sqrt(<0)) returns the
   default NaN (sign set, quiet bit set, payload 0: 0xFFC00000 for binary32).
@@ -50,7 +51,7 @@ from . import float_fast as _fast
 from . import float_microcode as _mc
 from .engine import dispatch
 from .float_format import BFLOAT16, FLOAT16, FLOAT32, FLOAT64, FloatFormat
-from .rounding import check_rounding, current_rounding, increment
+from .rounding import increment, op_rounding, residual7
 
 __all__ = ["Float", "FloatFormat", "FLOAT16", "BFLOAT16", "FLOAT32", "FLOAT64",
            "flush_to_zero", "ftz_enabled", "fsqrt", "minimum", "maximum", "floor", "ceil",
@@ -99,10 +100,12 @@ class Float:
         return cls(np.array(arr, dtype=U64 if arr.dtype == object else fmt.bits_dtype), fmt)
 
     @classmethod
-    def from_float(cls, x, fmt: FloatFormat = FLOAT32, rounding: str | None = None) -> "Float":
+    def from_float(cls, x, fmt: FloatFormat = FLOAT32, rounding: str | None = None,
+                   seed: int | None = None) -> "Float":
         """Round numbers (Python, numpy; via float64, exactly for float32/64
-        inputs) to ``fmt`` with ``rounding`` (default: the current mode)."""
-        mode = check_rounding(rounding or current_rounding())
+        inputs) to ``fmt`` with ``rounding`` (default: the current mode;
+        ``seed``: for "stochastic", ``fixedfloat.rounding.op_rounding``)."""
+        mode = op_rounding(rounding, seed)
         x = np.asarray(x, dtype=np.float64)
         if fmt == FLOAT32 and mode == "half_even":     # the CPU's conversion (cvtsd2ss)
             with np.errstate(all="ignore"):
@@ -131,9 +134,11 @@ class Float:
         flat = _fast.to_float64(self._bits.reshape(-1).astype(U64), self.fmt)
         return flat.reshape(self.shape)
 
-    def to_format(self, fmt: FloatFormat, rounding: str | None = None) -> "Float":
-        """Convert to another float format, rounded with ``rounding``."""
-        mode = check_rounding(rounding or current_rounding())
+    def to_format(self, fmt: FloatFormat, rounding: str | None = None,
+                  seed: int | None = None) -> "Float":
+        """Convert to another float format, rounded with ``rounding`` (default:
+        the current mode; ``seed``: for "stochastic")."""
+        mode = op_rounding(rounding, seed)
         src, ftz = self.fmt, ftz_enabled()
         flat = lambda x: x.reshape(-1).astype(U64)
         if not ftz and src != fmt and src in _NATIVE and fmt in _NATIVE and \
@@ -148,19 +153,20 @@ class Float:
                            (self.bits,), lambda: (np.zeros(1, U64),))
         return Float(np.asarray(out).reshape(self.shape), fmt)
 
-    def to_fixed(self, fmt, rounding: str = "zero", overflow: str = "wrap"):
+    def to_fixed(self, fmt, rounding: str = "zero", overflow: str = "wrap", seed: int | None = None):
         """``self * 2**fmt.exp`` rounded to an integer with ``rounding``, wrapped
         or saturated to ``fmt`` (NaN -> 0, +-inf -> max/min): see
         ``fixedfloat.float_convert``."""
-        from .float_convert import to_fixed
-        return to_fixed(self, fmt, rounding, overflow)
+        from .float_convert import to_fixed      # here: float_convert is built on this module
+        return to_fixed(self, fmt, rounding, overflow, seed)
 
     @classmethod
-    def from_fixed(cls, x, fmt: FloatFormat = FLOAT32, rounding: str | None = None) -> "Float":
+    def from_fixed(cls, x, fmt: FloatFormat = FLOAT32, rounding: str | None = None,
+                   seed: int | None = None) -> "Float":
         """The exact value of the ``Fixed`` ``x`` rounded once to ``fmt`` with
         ``rounding`` (default: the current mode): see ``fixedfloat.float_convert``."""
-        from .float_convert import from_fixed
-        return from_fixed(x, fmt, rounding)
+        from .float_convert import from_fixed    # here: float_convert is built on this module
+        return from_fixed(x, fmt, rounding, seed)
 
     def __repr__(self) -> str:
         return f"Float({self.to_numpy()!r}, fmt={self.fmt.name})"
@@ -265,7 +271,7 @@ def _binary(op, a: Float, b: Float) -> Float:
     """One arithmetic op.  The fast engine's binary32/binary64 nearest-even
     path (``float_fast.path_for`` "native32"/"native64") runs the numpy ufunc
     directly on views of the stored encodings: no flattening, no copies."""
-    fmt, mode, ftz = a.fmt, current_rounding(), _ftz[-1]
+    fmt, mode, ftz = a.fmt, op_rounding(), _ftz[-1]
     pa, pb = a._bits, b._bits
     shape = pa.shape if pa.shape == pb.shape else np.broadcast_shapes(pa.shape, pb.shape)
     ft = _native_type(fmt, mode, ftz, op)
@@ -337,7 +343,7 @@ def _flat_bits(*arrays):
 
 def _unary(op, a: Float, mode=None) -> Float:
     fmt, ftz = a.fmt, ftz_enabled()
-    mode = mode or current_rounding()
+    mode = op_rounding(mode) if op in ("sqrt", "rint") else None
     shape = a.shape
     mc = {"sqrt": lambda p: _mc.sqrt(p, fmt, mode, ftz),
           "neg": lambda p: _mc.neg(p, fmt), "abs": lambda p: _mc.abs_(p, fmt),
@@ -399,12 +405,13 @@ def _fast_rint(a, fmt, mode, ftz):
 
 def _rint_int(sign, sig, s, mode, fmt):
     sig = sig.astype(object) if sig.dtype == object else sig
-    s = np.minimum(s, fmt.precision + 1)
+    s = np.minimum(s, fmt.precision + 7)      # all bits dropped: the residual to 7 bits stays put
     q = _fast._shr(sig, s)
     rem = sig - _fast._shl(q, s)
     half = np.where(s > 0, _fast._one_shl(np.maximum(s - 1, 0), np.int64 if sig.dtype != object else object), 0)
     rnd = (s > 0) & (rem >= half)
-    inc = increment(mode, sign == 1, (q & 1) == 1, rnd, (rem - np.where(rnd, half, 0)) != 0)
+    inc = increment(mode, sign == 1, (q & 1) == 1, rnd, (rem - np.where(rnd, half, 0)) != 0,
+                    residual=lambda: residual7(rem, s))
     n = q + inc.astype(np.int64)
     # n is exact (at most p bits); packing it in ``mode`` matters only where it exceeds the
     # largest finite number (formats whose exponent range ends below 2**(p-1)): overflow,

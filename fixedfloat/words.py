@@ -274,6 +274,14 @@ def any_set(a: list, k: Consts) -> np.ndarray:
     return alu.compare(k(0), or_all(a), k.f0())
 
 
+def any_low_set(a: list, nbits: int, k: Consts) -> np.ndarray:
+    """Flag: some bit of the low ``nbits`` (>= 1) of ``a`` is set (an and for
+    a partial byte, ``any_set``)."""
+    q, r = divmod(nbits, 8)
+    parts = list(a[:q]) + ([alu.and_(a[q], k((1 << r) - 1))] if r else [])
+    return any_set(parts, k)
+
+
 def byte_at(a: list, i: int, k: Consts) -> np.ndarray:
     """Byte ``i`` of ``a``; the constant 0 outside it."""
     return a[i] if 0 <= i < len(a) else k(0)

@@ -40,6 +40,7 @@ DEFINITIONS = {
     "half_up": lambda x: _nearest(x, lambda fl: fl + 1),
     "half_even": lambda x: _nearest(x, lambda fl: fl + (fl & 1)),
     "half_away": lambda x: _nearest(x, lambda fl: fl + 1 if fl >= 0 else fl),
+    "odd": lambda x: x if x == math.floor(x) else math.floor(x) | 1,    # the odd neighbour
 }
 
 #: IEEE 754-2008 7.4: roundTiesToEven / TiesToAway (and our half_up, also to nearest) carry
@@ -49,6 +50,8 @@ DEFINITIONS = {
 OVERFLOW = {
     "down": (False, True), "up": (True, False), "zero": (False, False),
     "half_up": (True, True), "half_even": (True, True), "half_away": (True, True),
+    "odd": (False, False),          # round to odd: overflow to the largest finite (odd) number
+    "stochastic": (True, True),     # the increment that overflows moved away from zero
 }
 
 #: IEEE 754-2008 6.3: an exact zero sum of operands of opposite signs is +0 in every mode
@@ -73,7 +76,7 @@ def truth_table(mode, floor):
 
 
 def test_every_mode_has_a_definition():
-    assert set(R.ROUNDING_MODES) == set(DEFINITIONS) == set(OVERFLOW)
+    assert set(R.ROUNDING_MODES) == set(DEFINITIONS) | {"stochastic"} == set(OVERFLOW)
 
 
 @pytest.mark.parametrize("floor", [False, True], ids=["magnitude", "floor"])
@@ -154,7 +157,7 @@ def test_overflow_rule(mode):
     assert R.micro_overflow_to_inf(mode, lambda: neg, positive=1 - neg) is not None
 
 
-@pytest.mark.parametrize("mode", sorted(DEFINITIONS))
+@pytest.mark.parametrize("mode", sorted(OVERFLOW))
 def test_zero_sum_sign(mode):
     assert R.zero_sum_negative(mode) == ZERO_SUM_NEGATIVE.get(mode, False)
 
@@ -174,3 +177,86 @@ def test_predicates_follow_the_table():
             size_matters = any(by_key[(a, b, 1 - c, d)] != e for (a, b, c, d), e in by_key.items()
                                if (c, d) != (0, 0) and (1 - c, d) != (0, 0))
             assert R.directed(mode) == (not size_matters), (mode, floor)
+
+
+# -- stochastic: increment iff the lane's random number u < RO7(d) ---------------------------
+def ro7(d):
+    """d (a Fraction in [0, 1)) rounded to odd at 7 bits, times 128."""
+    top = math.floor(d * 64)
+    return 2 * top + (d * 64 != top)
+
+
+class FixedNumbers(R.Stochastic):
+    """"stochastic" whose lane i reads the number i mod 128 (a test input)."""
+
+    def random(self, lanes):
+        return (np.arange(lanes) % 128).astype(np.uint8)
+
+
+def test_stochastic_word_level_statement():
+    j, u = np.meshgrid(np.arange(128), np.arange(128), indexing="ij")
+    got = R.increment("stochastic", None, None, None, None, residual=j, random=u)
+    assert np.array_equal(got, u < j)
+    assert np.array_equal(R.increment("stochastic", None, None, None, None, residual=lambda: j,
+                                      random=u), u < j)
+
+
+def test_residual7_against_fractions():
+    rng = np.random.default_rng(4)
+    for shift in (1, 3, 6, 7, 9, 30, 61, 75):
+        rem = [int(rng.integers(0, 1 << min(shift, 62))) << max(0, shift - 62) for _ in range(300)]
+        rem[:3] = [0, (1 << shift) - 1, 1 << (shift - 1)]
+        sticky = rng.integers(0, 2, len(rem)).astype(bool)
+        if shift < 6:
+            sticky[:] = False                      # the contract: six dropped bits above a sticky
+        want = [ro7(Fraction(r, 1 << shift) + (Fraction(1, 1 << (shift + 3)) if st else 0))
+                for r, st in zip(rem, sticky)]
+        arr = np.array(rem, dtype=object if shift > 60 else np.int64)
+        assert R.residual7(arr, shift, sticky).tolist() == want, shift
+        per_lane = R.residual7(np.array(rem, dtype=object), np.full(len(rem), shift), sticky)
+        assert per_lane.tolist() == want
+
+
+def _stochastic_reps(values, k, lanes):
+    """(name, representation, RO7 per lane) for guard bytes (jam on bit 0 or 1), a guard byte
+    with a separate sticky, and a guard field, each over all 128 numbers."""
+    g = np.repeat(np.array(values, np.uint8), 128)
+    st = np.repeat(np.array([v & 1 for v in values], np.uint8), 128)
+    field = np.repeat(np.array([(v * 37) & 0x7FF for v in values], np.int64), 128)
+    Rw = [((field >> (8 * i)) & 0xFF).astype(np.uint8) for i in range(2)]
+    eps = Fraction(1, 1 << 20)
+    return [
+        ("GuardByte", R.GuardByte(g, k), [ro7(Fraction(int(v), 256)) for v in g]),
+        ("GuardByte+sticky", R.GuardByte(g, k, sticky=st),
+         [ro7(Fraction(int(v), 256) + (eps if s else 0)) for v, s in zip(g, st)]),
+        ("GuardField", R.GuardField(Rw, 11, k), [ro7(Fraction(int(v), 1 << 11)) for v in field]),
+        ("RoundSticky", R.RoundSticky(None, None, residual=(g >> 1)), [int(v) >> 1 for v in g]),
+    ]
+
+
+def test_stochastic_micro_op_twin():
+    values = list(range(256))
+    lanes = 128 * len(values)
+    k = Consts(lanes)
+    u = np.arange(lanes) % 128
+    mode = FixedNumbers(0, 0)
+    for name, rep, j in _stochastic_reps(values, k, lanes):
+        want = u < np.array(j)
+        with count_cycles() as c:
+            got = R.micro_increment(mode, rep, None, None)
+        assert c.by_micro["random"] == 1 and c.by_micro["compare"] >= 2
+        if isinstance(rep, R.GuardField):
+            word, _ = got
+            value = sum(w.astype(np.int64) << (8 * i) for i, w in enumerate(word))
+            before = sum(w.astype(np.int64) << (8 * i) for i, w in enumerate(rep.R))
+            got = (value >> 11) - (before >> 11)
+        assert np.array_equal(np.asarray(got, bool), want), name
+
+
+def test_stochastic_properties():
+    m = "stochastic"
+    assert R.may_increment(m) and R.may_increment(m, True) and R.reads_sticky(m)
+    assert not R.reads_sign(m) and not R.directed(m) and R.needs_random(m)
+    assert R.exact_bits(m) == 6 and all(R.exact_bits(x) == 1 for x in DEFINITIONS)
+    with pytest.raises(ValueError, match="seed"):
+        R.random_for("stochastic", 3)          # not bound to a seed

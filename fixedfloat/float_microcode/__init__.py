@@ -19,6 +19,8 @@ One program family per module:
 * ``generic`` -- any precision and exponent width (binary64, ...), and every
   conversion between float formats.
 * ``misc`` -- layout-free ops: neg, abs, compare, min/max, rint.
+* ``fixed_convert`` -- Float <-> Fixed conversions, ldexp, frexp (the
+  microcode of ``fixedfloat.float_convert``).
 
 ``programs.PROGRAMS`` is the one table that says which program runs for which
 operation and format; ``common`` holds what several families share.

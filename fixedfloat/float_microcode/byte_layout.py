@@ -449,11 +449,12 @@ def force_huge(e1, f, K):
     return [e1[0], alu.move_masked(f, K(0x7F), e1[1])]
 
 
-def denorm_cap(fmt):
+def denorm_cap(fmt, mode):
     """``denormalise``'s cap: 8W - 1 (byte-aligned), else the least all-ones
-    cap >= p + 1 (the hidden bit at p + 7)."""
+    cap >= p + e (the hidden bit at p + 7; e = ``rounding.exact_bits(mode)``:
+    a longer shift leaves the guard byte's top e bits 0, as the true one)."""
     p = fmt.precision
-    return 8 * (p // 8 + 1) - 1 if aligned(fmt) else step_cap(p + 1)
+    return 8 * (p // 8 + 1) - 1 if aligned(fmt) else step_cap(p + R_.exact_bits(mode))
 
 
 def denormalise(R, e1, K, C=None):

@@ -23,10 +23,13 @@ add chain).  Which formats run them: the table in ``programs``.
   targets bit T; the sum's carry is bit T + 1 inside the word (a compare on
   the top byte; a difference never reaches it), and the 1-bit right shift
   brings in ``subf`` (0 where it shifts).  The alignment cap is the least
-  2**k - 1 >= p + 2 (a small operand whose top bit is at or below bit 5
-  rounds like any longer shift), e.g. 15 for binary16 instead of 23: one byte
-  step fewer; with flush-to-zero that cap no longer shifts a subnormal small
-  operand out whole, so its P bytes are zeroed by masked moves instead.
+  2**k - 1 >= p + 1 + e (a small operand whose top bit is at or below bit
+  6 - e rounds like any longer shift: bit 5 for the round bit, e.g. 15 for
+  binary16 instead of 23, one byte step fewer; "stochastic" needs bit 0);
+  with flush-to-zero a cap below T no longer shifts a subnormal small operand
+  out whole, so its P bytes are zeroed by masked moves instead.  The guard
+  byte keeps its top six bits exact (a jam on bit 0, or on bit 1 after a
+  one-place normalisation), what "stochastic" reads.
 * mul: P x P byte partial products with ``alu.mac`` (all of them: the low
   ones feed carries and the sticky), a 1-bit masked normalisation, the low
   bytes OR-ed into the sticky.  One operand has its hidden bit on the top bit
@@ -46,15 +49,17 @@ add chain).  Which formats run them: the table in ``programs``.
   pre-offset word of 7+ bytes.  (Flush-to-zero multiplies of binary32,
   bfloat16, binary16 and other widths of whole bytes run ``raw_ftz``.)
 * div: non-restoring division, one ``alu.divstep`` per remainder byte per
-  quotient bit (p + 2 bits); the remainder is P bytes with its extra sign bit
+  quotient bit (p + 1 + e bits, e = ``rounding.exact_bits(mode)``: 1, or 6
+  for "stochastic"); the remainder is P bytes with its extra sign bit
   in the flag (``divstep(top=True)``), and the quotient register shifts only
   the bytes that already hold bits.  Sticky: the corrected remainder != 0.
   IEEE normalises both operands to the top (the quotient only sees their
-  ratio), ftz divides the right-aligned ones; R = Q << 6 puts quotient bit
-  p+1 on bit T.
+  ratio), ftz divides the right-aligned ones; R = Q << (7 - e) puts quotient
+  bit p+e on bit T.
 * sqrt: non-restoring digit recurrence with a fixed-position partial root
-  (p + 1 bits), the new root bit set by a masked OR.  The radicand is the
-  p-bit integer significand (IEEE: normalised to bit p-1); R = F << 6.  Small
+  (p + e bits), the new root bit set by a masked OR.  The radicand is the
+  p-bit integer significand (IEEE: normalised to bit p-1; times 2**(e-1));
+  R = F << (7 - e).  Small
   biases need care (decided per format, from constants): with bias < p
   (float<3,4>, float<4,7>, float<5,15>, ...) the square root of a subnormal
   can be subnormal, so IEEE sqrt runs the denormaliser; otherwise, where a
@@ -80,11 +85,23 @@ from .common import power_steps, product_bytes, spare, sqrt_digits, step_cap
 __all__ = ["addsub", "mul", "div", "sqrt"]
 
 
+def _sizes(fmt):
+    """(p, s, P, W): precision, spare bits above the hidden bit, significand
+    bytes, and those plus the guard byte."""
+    p = fmt.precision
+    return p, spare(fmt), (p + 7) // 8, (p + 7) // 8 + 1
+
+
+def _finish(out, invalid, A, B, fmt, K):
+    """The default NaN where ``invalid``, then the first NaN operand quieted;
+    the encodings."""
+    out = L.invalid_out(out, invalid, fmt, K)
+    return from_encoding_planes(L.nan_out(out, A, B, fmt, K))
+
+
 def addsub(a_bits, b_bits, fmt, mode, ftz, negate_b):
     K = Consts(len(a_bits))
-    p, sp_ = fmt.precision, spare(fmt)
-    P = (p + 7) // 8
-    W = P + 1
+    p, sp_, P, W = _sizes(fmt)
     T = 8 * W - 1 - sp_                        # the hidden bit's place
     tb = (fmt.width - 1) % 8
     A, B = L.unpack(a_bits, fmt, K, key=True), L.unpack(b_bits, fmt, K, key=True)
@@ -114,9 +131,10 @@ def addsub(a_bits, b_bits, fmt, mode, ftz, negate_b):
         d = [alu.sub(e_b[0], e_s[0], K.f0())[0], K(0)]
     else:
         d, _ = words.sub_chain(e_b, e_s, K.f0())
-    # shift cap: the small operand's top bit at or below bit 5 of the guard
-    # byte (T - C <= 5) rounds like any longer shift (sticky only)
-    C = 8 * W - 1 if sp_ == 0 else step_cap(p + 2)
+    # shift cap: the small operand's top bit at or below bit 6 - e of the guard
+    # byte (T - C <= 6 - e, e = exact_bits: 5 for the round bit) rounds like any
+    # longer shift (the top e bits stay exact through a 1-bit normalisation)
+    C = 8 * W - 1 if sp_ == 0 else step_cap(p + 1 + R_.exact_bits(mode))
     big = words.less(K.word(C, 2), d, K) if d[1] is not K(0) else alu.compare(K(C), d[0], K.f0())
     full = alu.flag_or(big, spec)
     flush = ftz and C < T       # a C-place shift leaves a subnormal's bits: zero them
@@ -175,16 +193,12 @@ def addsub(a_bits, b_bits, fmt, mode, ftz, negate_b):
     sgn = alu.move_masked(zs, K((1 << tb) if R_.zero_sum_negative(mode) else 0), sgn)
     out = L.pack_sum(sgn, e1, R, fmt, mode, ftz, K, zero=zr, spec=spec)
     invalid = alu.flag_and(alu.flag_and(A.sp, B.sp), subf)
-    out = L.invalid_out(out, invalid, fmt, K)
-    out = L.nan_out(out, A, B, fmt, K)
-    return from_encoding_planes(out)
+    return _finish(out, invalid, A, B, fmt, K)
 
 
 def mul(a_bits, b_bits, fmt, mode, ftz):
     K = Consts(len(a_bits))
-    p, sp_ = fmt.precision, spare(fmt)
-    P = (p + 7) // 8
-    W = P + 1
+    p, sp_, P, W = _sizes(fmt)
     # one operand with its hidden bit on the top bit of P bytes (the
     # normalised one, or a left-aligned unpack), the other right-aligned:
     # the product's top bit is then 8(P-1) + T (+1), so R is acc[P-1:] as in
@@ -233,22 +247,18 @@ def mul(a_bits, b_bits, fmt, mode, ftz):
         # N is normalised, so a nonzero product has a bit at or above 8(P-1)
         zero = words.lt_pow2(acc[P - 1:], 0, K)
         e1 = L.force_huge(e1, spec, K)
-        R, e1 = L.denormalise(R, e1, K, L.denorm_cap(fmt))
+        R, e1 = L.denormalise(R, e1, K, L.denorm_cap(fmt, mode))
     else:
         zero = alu.flag_or(alu.flag_not(A.nze), alu.flag_not(B.nze))
         e1 = L.force_huge(e1, spec, K)
     # zero lanes that are also special (inf * 0) get the infinity, then the NaN
     out = L.pack_scaled(sgn, e1, R, fmt, mode, ftz, K, zero=zero, force_inf=spec)
-    out = L.invalid_out(out, alu.flag_and(spec, zero), fmt, K)
-    out = L.nan_out(out, A, B, fmt, K)
-    return from_encoding_planes(out)
+    return _finish(out, alu.flag_and(spec, zero), A, B, fmt, K)
 
 
 def div(a_bits, b_bits, fmt, mode, ftz):
     K = Consts(len(a_bits))
-    p, sp_ = fmt.precision, spare(fmt)
-    P = (p + 7) // 8
-    W = P + 1
+    p, sp_, P, W = _sizes(fmt)
     # IEEE: both significands normalised to the top bit of P bytes; ftz: both
     # right-aligned (hidden bit at p-1): either way the same quotient
     A, B = L.unpack(a_bits, fmt, K, not ftz), L.unpack(b_bits, fmt, K, not ftz)
@@ -264,13 +274,15 @@ def div(a_bits, b_bits, fmt, mode, ftz):
         zero_b = alu.flag_not(alu.flag_from(alu.sign(sb[-1])))
     else:
         zero_a, zero_b = alu.flag_not(A.nze), alu.flag_not(B.nze)
-    # non-restoring division: remainder = P bytes + its sign in the flag
+    # non-restoring division: remainder = P bytes + its sign in the flag;
+    # p + 1 + e quotient bits (e = exact_bits: e exact bits below the last one)
+    e = R_.exact_bits(mode)
     r, bo = words.sub_chain(sa, sb, K.f0())
     nonneg = alu.flag_not(bo)
-    QB = (p + 2 + 7) // 8
+    QB = (p + 1 + e + 7) // 8
     Q = [K(0)] * QB
     Q[:1] = words.shift_in(Q[:1], nonneg)
-    for t in range(2, p + 3):
+    for t in range(2, p + 2 + e):
         c, sin, nr = nonneg, K(0), []
         for i, (x, y) in enumerate(zip(r, sb)):
             v, c, sin = alu.divstep(x, sin, y, c, nonneg, top=(i == P - 1))
@@ -284,7 +296,7 @@ def div(a_bits, b_bits, fmt, mode, ftz):
     rb, _ = words.add_chain(r, back, K.f0())
     sticky = alu.flag_not(words.lt_pow2(rb, 0, K))
     T = 8 * W - 1 - sp_
-    R = words.shl_bytes(Q, T - 1 - p, W, K)                # quotient bit p+1 -> bit T (6 places)
+    R = words.shl_bytes(Q, T - p - e, W, K)                # quotient bit p+e -> bit T (7-e places)
     f = alu.compare(R[-1], K(0x80 >> sp_), K.f0())
     R, _ = words.shift1_masked_word(f, R, K.f0(), left=True, bits=1)
     R[0] = alu.or_masked(sticky, R[0], K(1))
@@ -295,19 +307,15 @@ def div(a_bits, b_bits, fmt, mode, ftz):
     inf_res = alu.flag_or(A.sp, zero_b)
     e1 = L.force_huge(e1, inf_res, K)
     if not ftz:
-        R, e1 = L.denormalise(R, e1, K, L.denorm_cap(fmt))
+        R, e1 = L.denormalise(R, e1, K, L.denorm_cap(fmt, mode))
     out = L.pack_scaled(sgn, e1, R, fmt, mode, ftz, K, zero=zero_res, force_inf=inf_res)
     invalid = alu.flag_or(alu.flag_and(zero_a, zero_b), alu.flag_and(A.sp, B.sp))
-    out = L.invalid_out(out, invalid, fmt, K)
-    out = L.nan_out(out, A, B, fmt, K)
-    return from_encoding_planes(out)
+    return _finish(out, invalid, A, B, fmt, K)
 
 
 def sqrt(a_bits, fmt, mode, ftz):
     K = Consts(len(a_bits))
-    p, sp_ = fmt.precision, spare(fmt)
-    P = (p + 7) // 8
-    W = P + 1
+    p, sp_, P, W = _sizes(fmt)
     A = L.unpack(a_bits, fmt, K, not ftz)
     sa = A.sig[1:]                               # the p-bit integer significand
     e1 = A.e1 if not ftz else A.ef               # ftz: e1 + 1 = ef (normal lanes)
@@ -324,9 +332,14 @@ def sqrt(a_bits, fmt, mode, ftz):
     cst = ((0 if ftz else 1) - fmt.bias) & 0xFFFF
     ue, _ = words.add_chain(e1, [K(cst & 0xFF), K(cst >> 8)], K.f0())
     odd = alu.flag_from(ue[0])
-    Kr = p + 1
+    # Kr = p + e root bits (e = exact_bits: e exact bits below the last one): the
+    # recurrence gives floor(sqrt(V * 2**Kr)), so V is the radicand times 2**(e-1)
+    e = R_.exact_bits(mode)
+    Kr = p + e
     RB = (Kr + 3 + 7) // 8
     V, _ = words.shift1_masked_word(odd, list(sa) + [K(0)] * (RB - P), K.f0(), left=True, bits=1)
+    if e > 1:
+        V = words.shl_bytes(V, e - 1, RB, K)
     F, V, q = sqrt_digits(V, Kr, K)
     # true remainder: V, or V + F + 1 when negative
     back = [alu.move_masked(q, K(0), y) for y in F]
@@ -353,11 +366,9 @@ def sqrt(a_bits, fmt, mode, ftz):
     inf_res = alu.flag_or(A.sp, neg)
     e1 = L.force_huge(e1, inf_res, K)
     if denorm:
-        R, e1 = L.denormalise(R, e1, K, L.denorm_cap(fmt))
+        R, e1 = L.denormalise(R, e1, K, L.denorm_cap(fmt, mode))
     sgn = alu.move_masked(nza if keep is not None else alu.flag_not(zero_a), K(0),
                           L.sign_of(A.top, fmt, K))
     out = L.pack_scaled(sgn, e1, R, fmt, mode, ftz, K, zero=zero_a, force_inf=inf_res,
                         ovf_lanes=keep)
-    out = L.invalid_out(out, neg, fmt, K)
-    out = L.nan_out(out, A, None, fmt, K)
-    return from_encoding_planes(out)
+    return _finish(out, neg, A, None, fmt, K)

@@ -5,7 +5,8 @@ with p > 24 and p % 8 != 0, any with p % 8 != 0 and more than 8 exponent
 bits; mul and div of any with more than 8 exponent bits: the table in
 ``programs``) and every conversion between float formats.  Same ideas as the
 byte-layout programs, with funnel shifts, a significand of ``W =
-ceil((p+3)/8)`` bytes and a guard field of ``8W - p >= 3`` bits:
+ceil((p+2+e)/8)`` bytes and a guard field of ``8W - p >= e + 2`` bits (e =
+``rounding.exact_bits(mode)``: 1, or 6 for "stochastic"):
 
 * add/sub: order the operands by magnitude (one compare over the encodings),
   align the smaller by a variable right shift done in masked power-of-two
@@ -15,11 +16,11 @@ ceil((p+3)/8)`` bytes and a guard field of ``8W - p >= 3`` bits:
 * mul: schoolbook product of the significands from ``alu.mac`` byte partial
   products, 1-bit normalisation, sticky from the low bytes.
 * div: non-restoring division, one ``alu.divstep`` per remainder byte and one
-  ``alu.shift1`` per quotient byte per quotient bit (p+2 bits), sticky from
-  the final remainder.
+  ``alu.shift1`` per quotient byte per quotient bit (p+1+e bits), sticky
+  from the final remainder.
 * sqrt: non-restoring digit recurrence with a fixed-position partial root:
   the residual shifts left one bit per step (``divstep``), the operand is
-  ``2*root`` with the new bit's constant pattern OR-ed in (p+1 root bits).
+  ``2*root`` with the new bit's constant pattern OR-ed in (p+e root bits).
 * convert: unpack, normalise, re-bias, round-pack; NaNs keep their sign and
   top payload bits, quieted.
 * Subnormal operands of mul/div/sqrt are normalised first (leading-zero
@@ -46,8 +47,11 @@ from .common import Unpacked, power_steps, put_sign, quiet, sqrt_digits
 __all__ = ["addsub", "mul", "div", "sqrt", "convert"]
 
 
-def _W(fmt):
-    return (fmt.precision + 3 + 7) // 8
+def _W(fmt, mode):
+    """Significand bytes: p bits over a guard field of >= e + 2 bits (e =
+    ``rounding.exact_bits(mode)``: e exact bits survive a one-place
+    normalisation after the sticky was jammed into bit 0)."""
+    return (fmt.precision + 2 + R_.exact_bits(mode) + 7) // 8
 
 
 def _shr_var(S, amt, K):
@@ -182,7 +186,7 @@ def _norm_input(u, W, K, ftz):
 
 def addsub(a_bits, b_bits, fmt, mode, ftz, negate_b):
     K = Consts(len(a_bits))
-    nb, W = fmt.nbytes, _W(fmt)
+    nb, W = fmt.nbytes, _W(fmt, mode)
     A = _unpack(a_bits, fmt, K, ftz, W)
     B = _unpack(b_bits, fmt, K, ftz, W)
     bsf = alu.flag_not(B.sf) if negate_b else B.sf
@@ -222,7 +226,7 @@ def addsub(a_bits, b_bits, fmt, mode, ftz, negate_b):
 
 def mul(a_bits, b_bits, fmt, mode, ftz=False):
     K = Consts(len(a_bits))
-    P, W = (fmt.precision + 7) // 8, _W(fmt)
+    P, W = (fmt.precision + 7) // 8, _W(fmt, mode)
     A = _unpack(a_bits, fmt, K, ftz, P)
     B = _unpack(b_bits, fmt, K, ftz, P)
     _norm_input(A, P, K, ftz)
@@ -258,7 +262,7 @@ def mul(a_bits, b_bits, fmt, mode, ftz=False):
 def div(a_bits, b_bits, fmt, mode, ftz=False):
     K = Consts(len(a_bits))
     p = fmt.precision
-    P, W = (p + 7) // 8, _W(fmt)
+    P, W = (p + 7) // 8, _W(fmt, mode)
     A = _unpack(a_bits, fmt, K, ftz, P)
     B = _unpack(b_bits, fmt, K, ftz, P)
     _norm_input(A, P, K, ftz)
@@ -266,7 +270,7 @@ def div(a_bits, b_bits, fmt, mode, ftz=False):
     RB = P + 1
     Bw = B.sig + [K(0)]
     r, _ = words.sub_chain(A.sig + [K(0)], Bw, K.f0())
-    k = p + 1
+    k = p + R_.exact_bits(mode)          # k + 1 quotient bits: e (+1) exact below the last
     QB = (k + 1 + 7) // 8
     q = alu.flag_not(alu.flag_from(alu.sign(r[-1])))
     Q = [K(0)] * QB
@@ -301,15 +305,20 @@ def div(a_bits, b_bits, fmt, mode, ftz=False):
 def sqrt(a_bits, fmt, mode, ftz=False):
     K = Consts(len(a_bits))
     p = fmt.precision
-    P, W = (p + 7) // 8, _W(fmt)
+    P, W = (p + 7) // 8, _W(fmt, mode)
     A = _unpack(a_bits, fmt, K, ftz, P)
     _norm_input(A, P, K, ftz)
     # unbiased exponent parity: ue = e - bias; odd -> significand doubled
     ue, _ = words.sub_chain(A.e, K.word(fmt.bias, 2), K.f0())
     odd = alu.flag_from(ue[0])
-    Kr = p + 1
+    # Kr = p + e root bits (e = exact_bits); the recurrence gives floor(sqrt(V * 2**Kr)),
+    # so V is the p-bit integer significand times 2**(e-1)
+    e = R_.exact_bits(mode)
+    Kr = p + e
     RB = (Kr + 3 + 7) // 8
-    base = words.shr_bytes(A.sig, 8 * P - p, RB, K)          # p-bit integer significand
+    down = 8 * P - p - (e - 1)
+    base = (words.shr_bytes(A.sig, down, RB, K) if down >= 0
+            else words.shl_bytes(A.sig, -down, RB, K))
     V = words.select_changed(odd, words.shl_bytes(base, 1, RB, K), base)
     F, V, q = sqrt_digits(V, Kr, K)
     vb, _ = words.add_chain(V, F, K.f1())
@@ -333,7 +342,7 @@ def sqrt(a_bits, fmt, mode, ftz=False):
 def convert(bits, src: FloatFormat, dst: FloatFormat, mode: str, ftz=False):
     """Convert between float formats: unpack, normalise, re-bias, round-pack."""
     K = Consts(len(bits))
-    Wd = _W(dst)
+    Wd = _W(dst, mode)
     Ws = max((src.precision + 7) // 8, 1)
     A = _unpack(bits, src, K, ftz, Ws)
     _norm_input(A, Ws, K, ftz)

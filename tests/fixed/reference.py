@@ -14,6 +14,8 @@ from math import isqrt
 
 CAP = 64
 MODES = ("down", "up", "zero", "half_up", "half_even", "half_away")
+#: the modes that need no random numbers (the above) and the two that came later
+NEW_MODES = ("odd", "stochastic")
 OVERFLOWS = ("wrap", "saturate")
 
 
@@ -140,12 +142,29 @@ def ceil_(q):
     return -((-q.numerator) // q.denominator)
 
 
-def round_frac(q, mode):
-    """Integer nearest ``q`` (a Fraction) by ``mode``."""
+def ro7(d):
+    """The fraction ``0 <= d < 1`` rounded to odd at 7 bits: its top six bits and a
+    seventh set iff anything below them is, as an integer 0..127 (the residual the
+    stochastic rule compares the random number with; fixedfloat/rounding.py)."""
+    d = Fraction(d)
+    top = floor_(d * 64)
+    return 2 * top + (d * 64 != top)
+
+
+def round_frac(q, mode, random=None):
+    """Integer nearest ``q`` (a Fraction) by ``mode``.  "odd": the odd neighbour of
+    an inexact ``q``; "stochastic": ``floor(q) + 1`` iff the lane's random number
+    ``random`` (0..127) is below ``ro7(q - floor(q))``."""
     q = Fraction(q)
     f = floor_(q)
     if q == f:
         return f
+    if mode == "odd":
+        return f if f % 2 else f + 1
+    if mode == "stochastic":
+        if random is None:
+            raise ValueError("stochastic rounding needs the lane's random number")
+        return f + (random < ro7(q - f))
     if mode == "down":
         return f
     if mode == "up":
@@ -184,9 +203,10 @@ def fit(n, f, overflow):
     return wrap(n, f) if overflow == "wrap" else saturate(n, f)
 
 
-def to_fmt(v, f, mode="down", overflow="wrap"):
-    """Raw of exact value ``v`` in ``f`` rounded by ``mode``, wrapped/saturated."""
-    return fit(round_frac(scaled(v, f[1]), mode), f, overflow)
+def to_fmt(v, f, mode="down", overflow="wrap", random=None):
+    """Raw of exact value ``v`` in ``f`` rounded by ``mode``, wrapped/saturated
+    (``random``: the lane's random number, for "stochastic")."""
+    return fit(round_frac(scaled(v, f[1]), mode, random), f, overflow)
 
 
 def exact_in(v, f):

@@ -33,12 +33,29 @@ def value(bits, f):
     return (-v if s else v), s
 
 
-def _rnd_int(x, mode):
-    """Round the Fraction x to an integer."""
+def ro7(d):
+    """The fraction 0 <= d < 1 rounded to odd at 7 bits, as an integer 0..127: the
+    top six bits of d and a seventh set iff anything below them is."""
+    top = math.floor(d * 64)
+    return 2 * top + (d * 64 != top)
+
+
+def _rnd_int(x, mode, random=None):
+    """Round the Fraction x to an integer.  "odd": the odd neighbour of an inexact
+    x; "stochastic": the magnitude rounded up iff the lane's random number
+    ``random`` (0..127) is below ro7 of the magnitude's fraction."""
     fl = math.floor(x)
     r = x - fl
     if r == 0:
         return fl
+    if mode == "odd":
+        return fl if fl & 1 else fl + 1
+    if mode == "stochastic":
+        if random is None:
+            raise ValueError("stochastic rounding needs the lane's random number")
+        a = abs(x)
+        m = math.floor(a) + (random < ro7(a - math.floor(a)))
+        return m if x > 0 else -m
     if mode == "down":
         return fl
     if mode == "up":
@@ -53,8 +70,11 @@ def _rnd_int(x, mode):
             "half_up": fl + 1}[mode]
 
 
-def encode(x, f, mode, sign_if_zero=0):
-    """Encoding of the exact rational x rounded to f in mode."""
+def encode(x, f, mode, sign_if_zero=0, random=None):
+    """Encoding of the exact rational x rounded to f in mode (``random``: the
+    lane's random number, for "stochastic").  Overflow: infinity in the nearest
+    modes and "stochastic", the largest finite in "zero" and "odd", by sign in
+    "up" / "down"."""
     if x == 0:
         return sign_if_zero << (f.w - 1)
     s = 1 if x < 0 else 0
@@ -65,7 +85,7 @@ def encode(x, f, mode, sign_if_zero=0):
     while Fraction(2) ** (k + 1) <= a:
         k += 1
     q = max(k, f.emin) - f.m                # quantum exponent
-    n = _rnd_int(x / Fraction(2) ** q, mode)
+    n = _rnd_int(x / Fraction(2) ** q, mode, random)
     n = abs(n)
     if n >= (1 << (f.m + 1)):
         n >>= 1
@@ -79,8 +99,8 @@ def encode(x, f, mode, sign_if_zero=0):
     else:
         body = n
     if body > maxbits:
-        to_inf = mode in ("half_even", "half_away", "half_up") or (mode == "up" and not s) \
-            or (mode == "down" and s)
+        to_inf = mode in ("half_even", "half_away", "half_up", "stochastic") \
+            or (mode == "up" and not s) or (mode == "down" and s)
         body = ((1 << f.e) - 1) << f.m if to_inf else maxbits
     return (s << (f.w - 1)) | body
 
@@ -89,8 +109,9 @@ def _inf(s, f):
     return (s << (f.w - 1)) | (((1 << f.e) - 1) << f.m)
 
 
-def op(name, a, b, f, mode):
-    """Reference result bits (or 'nan')."""
+def op(name, a, b, f, mode, random=None):
+    """Reference result bits (or 'nan'); ``random``: the lane's random number
+    (0..127), for "stochastic"."""
     x, sa = value(a, f)
     y, sb = value(b, f) if b is not None else (None, 0)
     if x == "nan" or y == "nan":
@@ -109,14 +130,14 @@ def op(name, a, b, f, mode):
         if r == 0:
             z = sa if sa == sb else (1 if mode == "down" else 0)
             return encode(r, f, mode, z)
-        return encode(r, f, mode)
+        return encode(r, f, mode, random=random)
     if name == "mul":
         s = sa ^ sb
         if isinstance(x, str) or isinstance(y, str):
             if x == 0 or y == 0:
                 return "nan"
             return _inf(s, f)
-        return encode(x * y, f, mode, s)
+        return encode(x * y, f, mode, s, random)
     if name == "div":
         s = sa ^ sb
         if isinstance(x, str):
@@ -125,7 +146,7 @@ def op(name, a, b, f, mode):
             return s << (f.w - 1)
         if y == 0:
             return "nan" if x == 0 else _inf(s, f)
-        return encode(x / y, f, mode, s)
+        return encode(x / y, f, mode, s, random)
     if name == "sqrt":
         if x == "inf":
             return a
@@ -140,5 +161,5 @@ def op(name, a, b, f, mode):
         r = math.isqrt(n)
         exact = (r * r == n) and (N == n)
         v = Fraction(r) + (0 if exact else Fraction(1, 4))
-        return encode(v / Fraction(2) ** sc, f, mode)
+        return encode(v / Fraction(2) ** sc, f, mode, random=random)
     raise ValueError(name)
