@@ -93,15 +93,8 @@ def _round_increment(x: Word, s: int, floor_lsb: np.ndarray, signed: bool, mode:
                                  None, None, floor=True)
     lanes = x.lanes
     g = alu.flag_from(W.shr(x, s - 1, 1, k).b[0])                  # guard: bit s-1
-    nlow = s - 1                                                   # sticky: bits below it
-    if nlow > 0:
-        q, r = divmod(nlow, 8)
-        low = list(x.b[:q])
-        if r:
-            low.append(alu.and_(W.extend(x, q + 1, k).b[q], k((1 << r) - 1)))
-        sticky = W.nonzero(Word(low, False), k)
-    else:
-        sticky = alu.flag_const(0, lanes)
+    # sticky: bits below it
+    sticky = W.low_nonzero(x, s - 1, k) if s > 1 else alu.flag_const(0, lanes)
     neg = W.negative(x) if signed else alu.flag_const(0, lanes)
     return R.micro_increment(mode, R.RoundSticky(g, sticky), neg, lambda: alu.flag_from(floor_lsb),
                              floor=True)
@@ -114,7 +107,7 @@ def _residual7(x: Word, s: int, k: W.Consts) -> np.ndarray:
         return alu.and_(W.shl(Word(x.b, False), 7 - s, 1, k).b[0], k(0x7F))
     xe = W.extend(x, max(x.nbytes, (s + 7) // 8 + 1), k)     # dropped bits may lie in the extension
     j = alu.and_(W.shr(xe, s - 7, 1, k).b[0], k(0x7E))
-    return alu.or_masked(W.any_low_set(xe.b, s - 6, k), j, k(1))
+    return alu.or_masked(W.low_nonzero(xe, s - 6, k), j, k(1))
 
 
 @lru_cache(maxsize=4096)
@@ -142,11 +135,7 @@ def cast_word(x: Word, xe: Exact, out: FixedFormat, rounding: str, overflow: str
         v = W.shr(Word(x.b, xe.signed), s, nb, k)
         inc = _round_increment(Word(x.b, xe.signed), s, v.b[0], xe.signed, rounding, k)
         if inc is not None:
-            c, out_b = inc, []
-            for byte in v.b:
-                byte, c = alu.add(byte, k(0), c)
-                out_b.append(byte)
-            v = Word(out_b, lo < 0)
+            v = W.add_flag(v, inc, k)
         v = Word(v.b, lo < 0)
     if out.min_raw <= lo and hi <= out.max_raw and v.nbytes >= 1:
         return Word(W.extend(v, out.nbytes, k).b, out.signed)

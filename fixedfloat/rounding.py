@@ -50,8 +50,8 @@ row of ``_INCREMENT``: a test and a term,
 
 with the terms ``toward_pos`` / ``toward_neg`` / ``away`` / ``toward_zero``
 (the increment moves the value that way: in magnitude form it moves away
-from zero, in floor form toward +inf), ``odd`` / ``even`` (the lsb of q is
-1 / 0).  A float result that overflows becomes infinity or the largest finite
+from zero, in floor form toward +inf), ``lsb_set`` / ``lsb_clear`` (the
+lsb of q is 1 / 0).  A float result that overflows becomes infinity or the largest finite
 number (``_OVERFLOW_TO_INF``: by mode and sign, IEEE 754 7.4), and an exact
 zero sum of two non-zero operands of opposite signs is -0 only in "down".
 
@@ -266,8 +266,8 @@ _INCREMENT = {
     "zero": ("inexact", "toward_zero"),
     "half_up": ("half", "toward_pos"),
     "half_away": ("half", "away"),
-    "half_even": ("half", "odd"),
-    "odd": ("inexact", "even"),
+    "half_even": ("half", "lsb_set"),
+    "odd": ("inexact", "lsb_clear"),
     "stochastic": ("random", None),
 }
 
@@ -284,8 +284,8 @@ _TERMS = {
     "toward_neg": ("negative", False),
     "away": (True, "not negative"),
     "toward_zero": (False, "negative"),
-    "odd": ("lsb", "lsb"),
-    "even": ("not lsb", "not lsb"),
+    "lsb_set": ("lsb", "lsb"),
+    "lsb_clear": ("not lsb", "not lsb"),
     None: (None, None),              # "random": no term
 }
 
@@ -539,7 +539,7 @@ class GuardField:
         bits G-6..G-1 on bits 1..6, bit 0 = any of bits 0..G-7."""
         k, G = self.k, self.G
         j = alu.and_(words.shr_bytes(self.R, G - 7, 1, k)[0], k(0x7E))
-        return alu.or_masked(words.any_low_set(self.R, G - 6, k), j, k(1))
+        return alu.or_masked(words.low_nonzero(words.Word(self.R, False), G - 6, k), j, k(1))
 
     def half_plus(self, t):
         k, W, half = self.k, len(self.R), 1 << (self.G - 1)

@@ -274,14 +274,6 @@ def any_set(a: list, k: Consts) -> np.ndarray:
     return alu.compare(k(0), or_all(a), k.f0())
 
 
-def any_low_set(a: list, nbits: int, k: Consts) -> np.ndarray:
-    """Flag: some bit of the low ``nbits`` (>= 1) of ``a`` is set (an and for
-    a partial byte, ``any_set``)."""
-    q, r = divmod(nbits, 8)
-    parts = list(a[:q]) + ([alu.and_(a[q], k((1 << r) - 1))] if r else [])
-    return any_set(parts, k)
-
-
 def byte_at(a: list, i: int, k: Consts) -> np.ndarray:
     """Byte ``i`` of ``a``; the constant 0 outside it."""
     return a[i] if 0 <= i < len(a) else k(0)
@@ -422,6 +414,31 @@ def nonzero(w: Word, k: Consts) -> np.ndarray:
     """Flag: ``w != 0``."""
     # x != 0  <=>  not (x < 1): the borrow of x - 1 is 1 exactly for x == 0
     return alu.flag_not(alu.compare(or_bytes(w), k(1), alu.flag_const(0, w.lanes)))
+
+
+def low_nonzero(w: Word, nbits: int, k: Consts) -> np.ndarray:
+    """Flag: the low ``nbits`` (>= 1) bits of ``w`` are not all zero (an
+    ``and`` for a partial byte, then ``nonzero``)."""
+    q, r = divmod(nbits, 8)
+    parts = list(w.b[:q])
+    if r:
+        parts.append(alu.and_(extend(w, q + 1, k).b[q], k((1 << r) - 1)))
+    return nonzero(Word(parts, False), k)
+
+
+def less_unsigned(a: Word, b: Word, k: Consts) -> np.ndarray:
+    """Flag: unsigned ``a < b`` (zero-extended to one length; a compare chain
+    seeded with a cleared flag)."""
+    n = max(a.nbytes, b.nbytes)
+    a, b = extend(Word(a.b, False), n, k), extend(Word(b.b, False), n, k)
+    return compare_chain(a.b, b.b, alu.flag_const(0, a.lanes))
+
+
+def add_flag(w: Word, flag: np.ndarray, k: Consts) -> Word:
+    """``w + flag`` (the flag as the carry-in of an add chain of zero bytes),
+    modulo the word: a rounding increment."""
+    out, _ = add_chain(w.b, [k(0)] * w.nbytes, flag)
+    return Word(out, w.signed)
 
 
 def negative(w: Word) -> np.ndarray:

@@ -40,16 +40,6 @@ def _word_bit(w: W.Word, j: int, k: W.Consts) -> np.ndarray:
     return W.bit_flag(w.b[j // 8], j % 8, k)
 
 
-def _ult(a: W.Word, b: W.Word, k: W.Consts) -> np.ndarray:
-    """Flag: unsigned ``a < b`` (a compare chain, low byte first)."""
-    n = max(a.nbytes, b.nbytes)
-    a, b = W.extend(W.Word(a.b, False), n, k), W.extend(W.Word(b.b, False), n, k)
-    c = alu.flag_const(0, a.lanes)
-    for x, y in zip(a.b, b.b):
-        c = alu.compare(x, y, c)
-    return c
-
-
 def _slt(a: W.Word, value: int, k: W.Consts) -> np.ndarray:
     """Flag: signed word ``a < value`` (constant): compare with the sign bits
     flipped (offset binary turns the signed order into the unsigned one)."""
@@ -57,21 +47,11 @@ def _slt(a: W.Word, value: int, k: W.Consts) -> np.ndarray:
     top = 1 << (8 * n - 1)
     flip = W.Word(a.b[:-1] + [alu.xor(a.b[-1], k(0x80))], False)
     v = (value + top) & ((1 << (8 * n)) - 1)
-    return _ult(flip, W.const_word(v, n, k, False), k)
+    return W.less_unsigned(flip, W.const_word(v, n, k, False), k)
 
 
 def _is_zero(w: W.Word, k: W.Consts) -> np.ndarray:
     return alu.flag_not(W.nonzero(w, k))
-
-
-def _add_flag(w: W.Word, flag: np.ndarray, k: W.Consts) -> W.Word:
-    """``w + flag`` (carry-in), modulo the word."""
-    c = flag
-    out = []
-    for x in w.b:
-        s, c = alu.add(x, k(0), c)
-        out.append(s)
-    return W.Word(out, w.signed)
 
 
 def _or_flag_bit(w: W.Word, flag: np.ndarray, j: int, k: W.Consts) -> W.Word:
@@ -79,15 +59,6 @@ def _or_flag_bit(w: W.Word, flag: np.ndarray, j: int, k: W.Consts) -> W.Word:
     b = list(w.b)
     b[j // 8] = alu.or_(b[j // 8], alu.select(flag, k(1 << (j % 8)), k(0)))
     return W.Word(b, w.signed)
-
-
-def _low_nonzero(w: W.Word, nbits: int, k: W.Consts) -> np.ndarray:
-    """Flag: the low ``nbits`` bits of ``w`` are not all zero."""
-    q, r = divmod(nbits, 8)
-    parts = list(w.b[:q])
-    if r:
-        parts.append(alu.and_(w.b[q], k((1 << r) - 1)))
-    return W.nonzero(W.Word(parts, False), k)
 
 
 def _shr_sticky(w: W.Word, amt: np.ndarray, max_amt: int, k: W.Consts):
@@ -99,7 +70,7 @@ def _shr_sticky(w: W.Word, amt: np.ndarray, max_amt: int, k: W.Consts):
     while (1 << j) <= max_amt:
         s = 1 << j
         f = W.bit_flag(amt, j, k)
-        lost = _low_nonzero(w, min(s, 8 * n), k)
+        lost = W.low_nonzero(w, min(s, 8 * n), k)
         sticky = alu.flag_or(sticky, alu.flag_and(f, lost))
         w = W.select(f, W.shr(W.Word(w.b, False), s, n, k), w, n, k)
         j += 1
@@ -154,7 +125,7 @@ def _round_word(T: W.Word, extra_sticky, sf, mode, nbytes, k):
         inc = R.micro_increment(mode, R.RoundSticky(rnd, stk, inexact), sf, lsb)
         if inc is False:
             inc = alu.flag_const(0, T.lanes)
-    return _add_flag(W.shr(W.Word(T.b, False), g, nbytes, k), inc, k)
+    return W.add_flag(W.shr(W.Word(T.b, False), g, nbytes, k), inc, k)
 
 
 def _to_inf_flag(sf, mode, lanes):
@@ -185,7 +156,7 @@ def _pack(sf, eb: W.Word, Mn: W.Word, fmt: FloatFormat, mode: str, ftz: bool, k:
         Mn, extra = _shr_sticky(Mn, amt, p + g, k)
     # constant shift to p significand bits + g guard bits (a sticky below)
     c = 8 * B - p - g
-    lost = _low_nonzero(Mn, c, k) if c > 0 else None
+    lost = W.low_nonzero(Mn, c, k) if c > 0 else None
     if lost is not None:
         extra = lost if extra is None else alu.flag_or(extra, lost)
     T = W.shr(Mn, c, (p + g + 7) // 8 + 1, k) if c > 0 else Mn
@@ -198,7 +169,7 @@ def _pack(sf, eb: W.Word, Mn: W.Word, fmt: FloatFormat, mode: str, ftz: bool, k:
     e = W.select(e_over, W.const_word(fmt.exp_mask, 2, k), e, 2, k)
     base = W.shl(W.sub(e, W.const_word(1, 2, k), 2, k), m, nf, k)
     enc = W.add(base, rounded, nf, k, signed=False)
-    over = alu.flag_not(_ult(enc, W.const_word(fmt.inf_bits, nf, k), k))
+    over = alu.flag_not(W.less_unsigned(enc, W.const_word(fmt.inf_bits, nf, k), k))
     lim = W.select(_to_inf_flag(sf, mode, lanes), W.const_word(fmt.inf_bits, nf, k),
                    W.const_word(fmt.max_bits, nf, k), nf, k)
     enc = W.select(over, lim, enc, nf, k)
@@ -222,7 +193,7 @@ def _unpack(bits: np.ndarray, fmt: FloatFormat, ftz: bool, k: W.Consts):
     if ftz:
         frac = W.select(ef0, W.const_word(0, nf, k), frac, nf, k)
     fz = _is_zero(frac, k)
-    allones = alu.flag_not(_ult(ef, W.const_word(fmt.exp_mask, 2, k), k))
+    allones = alu.flag_not(W.less_unsigned(ef, W.const_word(fmt.exp_mask, 2, k), k))
     nan = alu.flag_and(allones, alu.flag_not(fz))
     inf = alu.flag_and(allones, fz)
     zero = alu.flag_and(ef0, fz)
@@ -280,7 +251,7 @@ def to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
     if overflow == "saturate":
         lim = W.select(sf, W.const_word(-out.min_raw, NQ, k, False),
                        W.const_word(out.max_raw, NQ, k, False), NQ, k)
-        raw = W.select(_ult(lim, mag, k), sat, raw, no, k)
+        raw = W.select(W.less_unsigned(lim, mag, k), sat, raw, no, k)
     raw = W.select(inf, sat, raw, no, k)
     raw = W.select(nan, W.const_word(0, no, k), raw, no, k)
     return W.value(W.Word(raw.b, out.signed))
