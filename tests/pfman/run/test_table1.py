@@ -29,7 +29,7 @@ def test_table1_and_table4_use_the_same_light_set_and_cycles():
     from reports import table4
     assert table1.LIGHTS is runtime.STANDARD_LIGHTS
     path = Path(table4.CORPUS) / "brick.pf"
-    row4 = table4.row(path)
+    row4, _compile_ms = table4.row(path)     # (row, wall-clock ms for "timings")
     row1 = table1.measure("brick")
     assert row4["cycles"] == row1["cycles"] > 0
     assert row4["us"] == row4["cycles"] * 1e6 / ff.CLOCK_HZ
