@@ -32,7 +32,7 @@ from .ops import (absolute, add, ceil, div, floor, maximum, minimum, mod, mul, n
                   sub, trunc)
 from .where import where
 from .flags import flag_and, flag_not, flag_or, flag_xor
-from .rounding import OVERFLOW_MODES, ROUNDING_MODES, current_rounding, rounding
+from .rounding import OVERFLOW_MODES, ROUNDING_MODES, SEEDED_MODES, current_rounding, rounding
 
 __all__ = [
     "CLOCK_HZ", "MICRO_OP_CYCLES", "cycles_to_us", "CycleCounter", "count_cycles",
@@ -41,6 +41,6 @@ __all__ = [
     "Float", "FloatFormat", "FLOAT16", "BFLOAT16", "FLOAT32", "FLOAT64", "flush_to_zero",
     "absolute", "add", "ceil", "div", "floor", "maximum", "minimum", "mod", "mul", "neg", "rint",
     "sqrt", "sub", "trunc", "broadcast_to", "concatenate", "stack",
-    "OVERFLOW_MODES", "ROUNDING_MODES", "current_rounding", "rounding",
+    "OVERFLOW_MODES", "ROUNDING_MODES", "SEEDED_MODES", "current_rounding", "rounding",
     "where", "flag_and", "flag_or", "flag_not", "flag_xor", "ldexp", "frexp", "to_fixed", "from_fixed",
 ]

@@ -10,7 +10,8 @@ same, data-independent cycles.
 Semantics (IEEE 754-2008, binary formats):
 
 * ``+ - * /``, ``sqrt``: correctly rounded in the current rounding mode
-  (``fixedfloat.rounding``; default "half_even"; all six modes work).
+  (``fixedfloat.rounding``; default "half_even"; every mode works, "odd" and
+  seeded "stochastic" included).
 * NaN results (x86 SSE rule): the first NaN operand with its quiet bit set;
   an invalid operation (inf-inf, 0*inf, 0/0, inf/inf, sqrt(<0)) returns the
   default NaN (sign set, quiet bit set, payload 0: 0xFFC00000 for binary32).
@@ -54,7 +55,7 @@ from . import float_microcode as _mc
 from .engine import dispatch
 from .float_format import BFLOAT16, FLOAT16, FLOAT32, FLOAT64, FloatFormat
 from .hostarray import HostArray
-from .rounding import check_rounding, current_rounding
+from .rounding import increment, op_rounding, residual7
 
 __all__ = ["Float", "FloatFormat", "FLOAT16", "BFLOAT16", "FLOAT32", "FLOAT64",
            "flush_to_zero", "ftz_enabled", "sqrt", "minimum", "maximum", "floor", "ceil",
@@ -104,10 +105,12 @@ class Float(HostArray):
         return cls(np.array(arr, dtype=U64 if arr.dtype == object else fmt.bits_dtype), fmt)
 
     @classmethod
-    def from_float(cls, x, fmt: FloatFormat = FLOAT32, rounding: str | None = None) -> "Float":
+    def from_float(cls, x, fmt: FloatFormat = FLOAT32, rounding: str | None = None,
+                   seed: int | None = None) -> "Float":
         """Round numbers (Python, numpy; via float64, exactly for float32/64
-        inputs) to ``fmt`` with ``rounding`` (default: the current mode)."""
-        mode = check_rounding(rounding or current_rounding())
+        inputs) to ``fmt`` with ``rounding`` (default: the current mode;
+        ``seed``: for "stochastic", ``fixedfloat.rounding.op_rounding``)."""
+        mode = op_rounding(rounding, seed)
         if isinstance(x, HostArray):
             hint = ".to_format(fmt)" if isinstance(x, Float) else "Float.from_fixed(x, fmt)"
             raise TypeError(f"Float.from_float takes numbers, got a {type(x).__name__}; "
@@ -152,9 +155,11 @@ class Float(HostArray):
         flat = _fast.to_float64(self._bits.reshape(-1).astype(U64), self.fmt)
         return flat.reshape(self.shape)
 
-    def to_format(self, fmt: FloatFormat, rounding: str | None = None) -> "Float":
-        """Convert to another float format, rounded with ``rounding``."""
-        mode = check_rounding(rounding or current_rounding())
+    def to_format(self, fmt: FloatFormat, rounding: str | None = None,
+                  seed: int | None = None) -> "Float":
+        """Convert to another float format, rounded with ``rounding`` (default:
+        the current mode; ``seed``: for "stochastic")."""
+        mode = op_rounding(rounding, seed)
         src, ftz = self.fmt, ftz_enabled()
         flat = lambda x: x.reshape(-1).astype(U64)
         if not ftz and src != fmt and src in _NATIVE and fmt in _NATIVE and \
@@ -169,19 +174,20 @@ class Float(HostArray):
                            (self.bits,), lambda: (np.zeros(1, U64),))
         return Float(np.asarray(out).reshape(self.shape), fmt)
 
-    def to_fixed(self, fmt, rounding: str = "zero", overflow: str = "wrap"):
+    def to_fixed(self, fmt, rounding: str = "zero", overflow: str = "wrap", seed: int | None = None):
         """``self * 2**fmt.exp`` rounded to an integer with ``rounding``, wrapped
         or saturated to ``fmt`` (NaN -> 0, +-inf -> max/min): see
         ``fixedfloat.float_convert``."""
-        from .float_convert import to_fixed
-        return to_fixed(self, fmt, rounding, overflow)
+        from .float_convert import to_fixed      # here: float_convert is built on this module
+        return to_fixed(self, fmt, rounding, overflow, seed)
 
     @classmethod
-    def from_fixed(cls, x, fmt: FloatFormat = FLOAT32, rounding: str | None = None) -> "Float":
+    def from_fixed(cls, x, fmt: FloatFormat = FLOAT32, rounding: str | None = None,
+                   seed: int | None = None) -> "Float":
         """The exact value of the ``Fixed`` ``x`` rounded once to ``fmt`` with
         ``rounding`` (default: the current mode): see ``fixedfloat.float_convert``."""
-        from .float_convert import from_fixed
-        return from_fixed(x, fmt, rounding)
+        from .float_convert import from_fixed    # here: float_convert is built on this module
+        return from_fixed(x, fmt, rounding, seed)
 
     def __repr__(self) -> str:
         return f"Float({self.to_numpy()!r}, fmt={self.fmt.name})"
@@ -264,12 +270,13 @@ _MC_BIN = {"add": _mc.add, "sub": _mc.sub, "mul": _mc.mul, "div": _mc.div}
 _FAST_BIN = {"add": _fast.add, "sub": _fast.sub, "mul": _fast.mul, "div": _fast.div}
 
 
-def _native_type(fmt: FloatFormat, mode: str, ftz: bool):
-    """numpy float type whose hardware ops are this format's ops in this mode
-    (binary32 / binary64, half_even, no flush-to-zero), else None."""
-    if mode != "half_even" or ftz:
-        return None
-    return _NATIVE.get(fmt)
+def _native_type(fmt: FloatFormat, mode: str, ftz: bool, op: str = "add"):
+    """numpy float type whose hardware ops are this format's ops in this mode, when
+    ``float_fast.path_for`` (the one fast-path choice) picks a native path, else None."""
+    return _NATIVE_PATHS.get(_fast.path_for(op, fmt, mode, ftz))
+
+
+_NATIVE_PATHS = {"native32": np.float32, "native64": np.float64}
 
 
 _NATIVE = {FLOAT32: np.float32, FLOAT64: np.float64}
@@ -286,10 +293,10 @@ def _binary(op, a: Float, b: Float) -> Float:
     """One arithmetic op.  The fast engine's binary32/binary64 nearest-even
     path (``float_fast.path_for`` "native32"/"native64") runs the numpy ufunc
     directly on views of the stored encodings: no flattening, no copies."""
-    fmt, mode, ftz = a.fmt, current_rounding(), _ftz[-1]
+    fmt, mode, ftz = a.fmt, op_rounding(), _ftz[-1]
     pa, pb = a._bits, b._bits
     shape = pa.shape if pa.shape == pb.shape else np.broadcast_shapes(pa.shape, pb.shape)
-    ft = _native_type(fmt, mode, ftz)
+    ft = _native_type(fmt, mode, ftz, op)
 
     def mc(p, q):
         x, y = _flat_bits(p, q)
@@ -358,12 +365,12 @@ def _flat_bits(*arrays):
 
 def _unary(op, a: Float, mode=None) -> Float:
     fmt, ftz = a.fmt, ftz_enabled()
-    mode = mode or current_rounding()
+    mode = op_rounding(mode) if op in ("sqrt", "rint") else None
     shape = a.shape
     mc = {"sqrt": lambda p: _mc.sqrt(p, fmt, mode, ftz),
           "neg": lambda p: _mc.neg(p, fmt), "abs": lambda p: _mc.abs_(p, fmt),
           "rint": lambda p: _mc.rint(p, fmt, mode, ftz)}[op]
-    ft = _native_type(fmt, mode, ftz)
+    ft = _native_type(fmt, mode, ftz, op)
     dt = fmt.bits_dtype
     if op == "sqrt" and ft is not None:
         def fa(p):
@@ -420,15 +427,13 @@ def _fast_rint(a, fmt, mode, ftz):
 
 def _rint_int(sign, sig, s, mode, fmt):
     sig = sig.astype(object) if sig.dtype == object else sig
-    s = np.minimum(s, fmt.precision + 1)
+    s = np.minimum(s, fmt.precision + 7)      # all bits dropped: the residual to 7 bits stays put
     q = _fast._shr(sig, s)
     rem = sig - _fast._shl(q, s)
     half = np.where(s > 0, _fast._one_shl(np.maximum(s - 1, 0), np.int64 if sig.dtype != object else object), 0)
-    neg = sign == 1
-    above, tie, inexact = (rem > half) & (s > 0), (rem == half) & (s > 0) & (rem > 0), rem != 0
-    inc = {"zero": np.zeros(len(sign), bool), "down": inexact & neg, "up": inexact & ~neg,
-           "half_even": above | (tie & ((q & 1) == 1)), "half_away": above | tie,
-           "half_up": above | (tie & ~neg)}[mode]
+    rnd = (s > 0) & (rem >= half)
+    inc = increment(mode, sign == 1, (q & 1) == 1, rnd, (rem - np.where(rnd, half, 0)) != 0,
+                    residual=lambda: residual7(rem, s))
     n = q + inc.astype(np.int64)
     # n is exact (at most p bits); packing it in ``mode`` matters only where it exceeds the
     # largest finite number (formats whose exponent range ends below 2**(p-1)): overflow,
