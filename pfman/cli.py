@@ -12,6 +12,8 @@ Subcommands:
                                       the back end's stages (memory map by default)
     pfman info FILE [--set NAME=VALUE]... [--light FILE[:NAME=VALUE;...]]... [--fast] [--json]
                                       parameters, memory map, cost (pfman.info)
+check, parse, compile and info take the preprocessor's -I DIR (an #include
+folder, searched after the file's own) and -D NAME[=VALUE] (a macro).
 
 A thin layer over the library (pfman.pipeline, pfman.codegen, pfman.info):
 nothing in pfman imports this module.  To add a subcommand: write
@@ -56,13 +58,30 @@ def _print_compile_error(error: CompileError) -> None:
         print(diagnostic.render(), file=sys.stderr)
 
 
+def add_preprocessor_options(parser) -> None:
+    """-I DIR and -D NAME[=VALUE] (pfman.preprocess)."""
+    parser.add_argument("-I", dest="include_paths", action="append", default=[], metavar="DIR",
+                        help="search DIR for #include files (after the including file's folder)")
+    parser.add_argument("-D", dest="defines", action="append", default=[], metavar="NAME[=VALUE]",
+                        help="define a preprocessor macro (VALUE defaults to 1)")
+
+
+def preprocessor_options(args) -> dict:
+    """The include_paths= and defines= keywords of pfman.pipeline from -I and -D."""
+    defines = {}
+    for item in getattr(args, "defines", None) or []:
+        name, _, value = item.partition("=")
+        defines[name.strip()] = value if "=" in item else "1"
+    return {"include_paths": list(getattr(args, "include_paths", None) or []), "defines": defines}
+
+
 def run_check(args) -> int:
     status = EXIT_OK
     for path in args.files:
         text = _read(path)
         if text is None:
             return EXIT_USAGE
-        result = check_source(text, path)
+        result = check_source(text, path, **preprocessor_options(args))
         _print_diagnostics(result)
         if not result.ok:
             status = EXIT_ERRORS
@@ -79,7 +98,7 @@ def run_parse(args) -> int:
     text = _read(args.file)
     if text is None:
         return EXIT_USAGE
-    result = parse_source(text, args.file)
+    result = parse_source(text, args.file, **preprocessor_options(args))
     _print_diagnostics(result)
     if not result.ok:
         return EXIT_ERRORS
@@ -93,6 +112,7 @@ def add_check_command(subparsers) -> None:
     parser.add_argument("files", nargs="+", metavar="FILE", help="pfman source files")
     parser.add_argument("--dump-widths", action="store_true",
                         help="print the inferred fixed-point format of every fixed-point expression")
+    add_preprocessor_options(parser)
     parser.set_defaults(handler=run_check)
 
 
@@ -100,6 +120,7 @@ def add_parse_command(subparsers) -> None:
     parser = subparsers.add_parser("parse", help="parse a shader source (syntax only)")
     parser.add_argument("file", metavar="FILE", help="a pfman source file")
     parser.add_argument("--dump-ast", action="store_true", help="print the AST")
+    add_preprocessor_options(parser)
     parser.set_defaults(handler=run_parse)
 
 
@@ -111,7 +132,8 @@ def run_compile(args) -> int:
     if text is None:
         return EXIT_USAGE
     try:
-        compiled = compile_source(text, args.file, args.memory, args.shader)
+        compiled = compile_source(text, args.file, args.memory, args.shader,
+                                  **preprocessor_options(args))
     except CompileError as error:
         _print_compile_error(error)
         return EXIT_ERRORS
@@ -140,6 +162,7 @@ def add_compile_command(subparsers) -> None:
     parser.add_argument("--memory", type=int, default=DEFAULT_PIXEL_MEMORY, metavar="BYTES",
                         help=f"pixel memory per PE (default {DEFAULT_PIXEL_MEMORY})")
     parser.add_argument("--shader", default=None, help="the shader to compile when the file has several")
+    add_preprocessor_options(parser)
     parser.set_defaults(handler=run_compile)
 
 
@@ -174,7 +197,7 @@ def run_info(args) -> int:
     if text is None:
         return EXIT_USAGE
     try:
-        compiled = compile_source(text, args.file)
+        compiled = compile_source(text, args.file, **preprocessor_options(args))
         lights = []
         for spec in args.light or []:
             path, _, sets = spec.partition(":")
@@ -207,6 +230,7 @@ def add_info_command(subparsers) -> None:
     parser.add_argument("--fast", action="store_true",
                         help="use mathlib's fast variants (seed 6.1.4) for the timing")
     parser.add_argument("--json", action="store_true", help="print JSON")
+    add_preprocessor_options(parser)
     parser.set_defaults(handler=run_info)
 
 

@@ -8,7 +8,10 @@ diagnostic is
     <the source line>
     <spaces>^
 
-followed by its notes, each rendered the same way with `note:`.
+followed by its notes, each rendered the same way with `note:`.  A message in
+a file read by ``#include`` (pfman.preprocess) is followed by one note per
+level of the include chain, innermost first: "in the file included from here"
+at each ``#include`` line.
 """
 from __future__ import annotations
 
@@ -44,12 +47,24 @@ class Diagnostic:
 
     def render(self) -> str:
         parts = [_render_one(self.severity, self.message, self.span)]
+        parts += [_render_one(NOTE, "in the file included from here", at)
+                  for at in include_chain(self.span)]
         for note in self.notes:
             parts.append(_render_one(NOTE, note.message, note.span))
         return "\n".join(parts)
 
     def __str__(self) -> str:
         return self.render()
+
+
+def include_chain(span: Span | None) -> list:
+    """The spans of the #include lines through which ``span``'s file was read."""
+    out = []
+    source = span.source if span is not None else None
+    while source is not None and source.included_from is not None:
+        out.append(source.included_from)
+        source = source.included_from.source
+    return out
 
 
 def _render_one(severity: str, message: str, span: Span | None) -> str:
@@ -94,7 +109,7 @@ class DiagnosticSink:
 
     def sorted(self) -> list[Diagnostic]:
         """Diagnostics in source order (stable for equal positions)."""
-        return sorted(self.diagnostics, key=lambda d: (d.span.start if d.span else -1))
+        return sorted(self.diagnostics, key=lambda d: d.span.order if d.span else (-1,))
 
     def render(self) -> str:
         return "\n".join(d.render() for d in self.sorted())

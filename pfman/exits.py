@@ -18,7 +18,6 @@ from __future__ import annotations
 
 from . import ast
 from .ir import Value
-from .source import Span
 
 
 class CompilerSymbol:
@@ -115,4 +114,4 @@ def span_of(stmts):
     first, last = stmts[0].span, stmts[-1].span
     if first is None or last is None:
         return first or last
-    return Span(first.source, first.start, max(first.end, last.end))
+    return first.to(last)

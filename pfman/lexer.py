@@ -2,9 +2,14 @@
 
 Contract: `tokenize(source, sink)` never raises for any input.  Characters it
 cannot use are reported to the sink and skipped.  The token list always ends
-with one EOF token.  Comments (`//...` and `/*...*/`) and whitespace vanish.
+with one EOF token.  Comments (`//...` and `/*...*/`), whitespace and
+backslash-newline line continuations vanish.
 
-Token kinds: IDENT, KEYWORD, NUMBER, STRING, OP (punctuation/operators), EOF.
+Token kinds: IDENT, KEYWORD, NUMBER, STRING, OP (punctuation/operators), EOF,
+and DIRECTIVE: a preprocessor line (a `#` that is the first token of its
+line, up to the end of the line and its continuations); its ``value`` is the
+list of the tokens after the `#` (no EOF), its span the whole line.
+pfman.preprocess consumes the directives; the parser never sees one.
 There are no shift operators, so `>>` is two `>` tokens (convenient for
 `fixed<8,0>` in nested contexts).
 """
@@ -18,7 +23,7 @@ from .source import SourceFile, Span
 
 KEYWORDS = frozenset("""
 surface light extern
-float fixed unsigned string void color point vector normal
+float fixed unsigned string void color point vector normal matrix
 uniform varying output
 transform_as_point transform_as_vector transform_as_normal transform_as_texture unit
 if else while for break continue return
@@ -27,8 +32,8 @@ illuminance illuminate solar
 
 # Longest first, so that '<=' wins over '<'.
 OPERATORS = sorted("""
-+= -= *= /= == != <= >= && ||
-+ - * / % < > = ! ? : ; , . ^ ( ) [ ] { }
++= -= *= /= == != <= >= && || ##
++ - * / % < > = ! ? : ; , . ^ ( ) [ ] { } #
 """.split(), key=len, reverse=True)
 
 
@@ -54,34 +59,75 @@ def parse_number(text: str) -> Fraction:
 
 
 def tokenize(source: SourceFile, sink: DiagnosticSink) -> list[Token]:
+    tokens = _scan(source, 0, len(source.text), sink, directives=True)
+    tokens.append(Token("EOF", "", source.span(len(source.text), len(source.text))))
+    return tokens
+
+
+def _directive_end(text: str, pos: int, length: int) -> int:
+    """Offset of the newline that ends the directive starting at ``pos`` (or
+    ``length``): a backslash-newline continues it, and so does a block comment
+    or a string literal that runs on."""
+    while pos < length:
+        char = text[pos]
+        if char == "\n":
+            return pos
+        if char == "\\" and text.startswith("\n", pos + 1):
+            pos += 2
+        elif char == "\\" and text.startswith("\r\n", pos + 1):
+            pos += 3
+        elif text.startswith("/*", pos):
+            end = text.find("*/", pos + 2)
+            pos = length if end < 0 else end + 2
+        elif text.startswith("//", pos):
+            end = text.find("\n", pos)
+            return length if end < 0 else end
+        elif char == '"':
+            pos += 1
+            while pos < length and text[pos] not in '"\n':
+                pos += 2 if text[pos] == "\\" else 1
+            pos += 1
+        else:
+            pos += 1
+    return length
+
+
+def _scan(source: SourceFile, pos: int, length: int, sink: DiagnosticSink,
+          directives: bool) -> list[Token]:
+    """The tokens of ``source.text[pos:length]`` (no EOF).  With
+    ``directives`` a ``#`` first on its line starts a DIRECTIVE token."""
     text = source.text
-    length = len(text)
     tokens: list[Token] = []
-    pos = 0
+    line_start = True            # no token yet on this line
     while pos < length:
         char = text[pos]
         if char in " \t\r\n\f\v":
+            line_start = line_start or char == "\n"
             pos += 1
+            continue
+        if char == "\\" and (text.startswith("\n", pos + 1) or text.startswith("\r\n", pos + 1)):
+            pos += 2 if text[pos + 1] == "\n" else 3          # a line continuation
             continue
         if text.startswith("//", pos):
             end = text.find("\n", pos)
-            pos = length if end < 0 else end
+            pos = length if end < 0 or end > length else end
             continue
         if text.startswith("/*", pos):
             end = text.find("*/", pos + 2)
-            if end < 0:
+            if end < 0 or end + 2 > length:
                 sink.error("unterminated comment: '/*' has no matching '*/'", source.span(pos, pos + 2))
                 pos = length
             else:
+                line_start = line_start or "\n" in text[pos:end]
                 pos = end + 2
             continue
-        if char == "#":
-            end = text.find("\n", pos)
-            end = length if end < 0 else end
-            sink.error("preprocessor directives are not supported; pfman has no #include or #define",
-                       source.span(pos, end))
+        if char == "#" and directives and line_start:
+            end = min(_directive_end(text, pos + 1, length), length)
+            inner = _scan(source, pos + 1, end, sink, directives=False)
+            tokens.append(Token("DIRECTIVE", text[pos:end].rstrip(), source.span(pos, end), inner))
             pos = end
             continue
+        line_start = False
         if char.isalpha() or char == "_":
             end = pos + 1
             while end < length and (text[end].isalnum() or text[end] == "_"):
@@ -159,5 +205,4 @@ def tokenize(source: SourceFile, sink: DiagnosticSink) -> list[Token]:
             shown = char if char.isprintable() else f"\\x{ord(char):02x}" if ord(char) < 256 else f"U+{ord(char):04X}"
             sink.error(f"unexpected character '{shown}'", source.span(pos, pos + 1))
             pos += 1
-    tokens.append(Token("EOF", "", source.span(length, length)))
     return tokens

@@ -98,12 +98,12 @@ class NestingTooDeep(Exception):
 
 
 class Parser:
-    def __init__(self, tokens: list[Token], sink: DiagnosticSink, lexical_errors: list[int] = ()):
+    def __init__(self, tokens: list[Token], sink: DiagnosticSink, lexical_errors: list = ()):
         self.tokens = tokens
         self.pos = 0
         self.sink = _QuietAfterLexicalErrors(sink, sorted(lexical_errors), self)
         self.nesting = 0
-        self.statement_start = 0   # offset where the innermost statement being parsed began
+        self.statement_start = (0,)   # Span.order where the innermost statement began
 
     # ------------------------------------------------------------------
     # token helpers
@@ -185,7 +185,7 @@ class Parser:
         items: list[ast.Node] = []
         while self.tok.kind != "EOF":
             before = self.pos
-            self.statement_start = self.tok.span.start
+            self.statement_start = self.tok.span.order
             try:
                 item = self.parse_toplevel()
                 if item is not None:
@@ -411,7 +411,7 @@ class Parser:
     def parse_statement(self) -> ast.Stmt:
         token = self.tok
         self.enter(token.span)
-        outer_start, self.statement_start = self.statement_start, token.span.start
+        outer_start, self.statement_start = self.statement_start, token.span.order
         try:
             return self._parse_statement(token)
         finally:
@@ -692,7 +692,7 @@ class _QuietAfterLexicalErrors:
     """Sink wrapper: a syntax error in a statement that already holds a lexical
     error (e.g. the '@' in `a = 1 @ 2;`) is a follow-on error and is dropped."""
 
-    def __init__(self, sink: DiagnosticSink, lexical_errors: list[int], parser: "Parser"):
+    def __init__(self, sink: DiagnosticSink, lexical_errors: list, parser: "Parser"):
         self._sink = sink
         self._lexical_errors = lexical_errors
         self._parser = parser
@@ -701,7 +701,7 @@ class _QuietAfterLexicalErrors:
         if span is not None and self._lexical_errors:
             start = self._parser.statement_start
             index = bisect.bisect_left(self._lexical_errors, start)
-            if index < len(self._lexical_errors) and self._lexical_errors[index] <= span.start:
+            if index < len(self._lexical_errors) and self._lexical_errors[index] <= span.order:
                 return None
         return self._sink.error(message, span, notes)
 
@@ -709,7 +709,8 @@ class _QuietAfterLexicalErrors:
         return self._sink.warning(message, span, notes)
 
 
-def parse_tokens(tokens: list[Token], sink: DiagnosticSink, lexical_errors: list[int] = ()) -> ast.Program:
-    """Parse a token list.  `lexical_errors`: offsets where the lexer reported
-    errors, so that follow-on syntax errors there are not reported twice."""
+def parse_tokens(tokens: list[Token], sink: DiagnosticSink, lexical_errors: list = ()) -> ast.Program:
+    """Parse a token list.  `lexical_errors`: the places (``Span.order``) where
+    the lexer reported errors, so that follow-on syntax errors there are not
+    reported twice."""
     return Parser(tokens, sink, lexical_errors).parse_program()

@@ -2,16 +2,19 @@
 
 Contract
 --------
-``parse_source(text, filename="<input>") -> ParseResult``
-    lex and parse only.
-``check_source(text, filename="<input>") -> CheckResult`` / ``check_file(path)``
-    lex, parse, check (pfman.checker) and infer fixed-point widths
+``parse_source(text, filename="<input>", include_paths=(), defines=None) -> ParseResult``
+    lex, preprocess (pfman.preprocess: ``#include`` searches the folder of
+    ``filename`` then ``include_paths``; ``defines`` maps macro names to their
+    bodies, like ``-D``) and parse only.
+``check_source(text, filename="<input>", include_paths=(), defines=None) -> CheckResult``
+``check_file(path, include_paths=(), defines=None)``
+    lex, preprocess, parse, check (pfman.checker) and infer fixed-point widths
     (pfman.widths).  When the parser reports syntax errors the checker is
     not run (its findings would mostly be follow-on noise), so ``.program``
     is then an unchecked (partial) AST.  These never raise for bad shader
     source: everything becomes a diagnostic.
-``compile_source(text, filename="<input>", memory_bytes=256, shader=None) -> CompiledShader``
-``compile_file(path, memory_bytes=256, shader=None) -> CompiledShader``
+``compile_source(text, filename="<input>", memory_bytes=256, shader=None, include_paths=(), defines=None) -> CompiledShader``
+``compile_file(path, memory_bytes=256, shader=None, include_paths=(), defines=None) -> CompiledShader``
     check -> lower (pfman.lower) -> SSA (pfman.ssa) -> lifetimes
     (pfman.liveness) -> pixel-memory allocation (pfman.allocate) for one
     shader: the only one in the file, or the one named ``shader``.  They
@@ -49,6 +52,7 @@ from .lexer import tokenize
 from .liveness import Lifetimes, analyze
 from .lower import CompileError, lower_shader
 from .parser import parse_tokens
+from .preprocess import preprocess
 from .source import SourceFile
 from .ssa import to_ssa
 from .widths import trim_program
@@ -99,12 +103,13 @@ def _with_recursion_room(function):
     return wrapper
 
 
-def _parse(text: str, filename: str, sink: DiagnosticSink):
+def _parse(text: str, filename: str, sink: DiagnosticSink, include_paths=(), defines=None):
     source = SourceFile(filename, text)
     program = None
     try:
-        tokens = tokenize(source, sink)
-        lexical_errors = [d.span.start for d in sink.diagnostics if d.span is not None]
+        tokens = preprocess(tokenize(source, sink), sink, include_paths, defines)
+        lexical_errors = [d.span.order for d in sink.diagnostics
+                          if d.span is not None and d.severity == "error"]
         program = parse_tokens(tokens, sink, lexical_errors)
     except TooManyErrors:
         pass
@@ -112,18 +117,20 @@ def _parse(text: str, filename: str, sink: DiagnosticSink):
 
 
 @_with_recursion_room
-def parse_source(text: str, filename: str = "<input>") -> ParseResult:
-    """Lex and parse only (no checking)."""
+def parse_source(text: str, filename: str = "<input>", include_paths=(),
+                 defines=None) -> ParseResult:
+    """Lex, preprocess and parse only (no checking)."""
     sink = DiagnosticSink()
-    source, program = _parse(text, filename, sink)
+    source, program = _parse(text, filename, sink, include_paths, defines)
     return ParseResult(program, sink.sorted(), source)
 
 
 @_with_recursion_room
-def check_source(text: str, filename: str = "<input>") -> CheckResult:
-    """Lex, parse, check and run fixed-point width inference."""
+def check_source(text: str, filename: str = "<input>", include_paths=(),
+                 defines=None) -> CheckResult:
+    """Lex, preprocess, parse, check and run fixed-point width inference."""
     sink = DiagnosticSink()
-    source, program = _parse(text, filename, sink)
+    source, program = _parse(text, filename, sink, include_paths, defines)
     if program is not None and not sink.has_errors:
         try:
             check_program(program, sink)
@@ -138,8 +145,8 @@ def _read(path: str) -> str:
         return handle.read()
 
 
-def check_file(path: str) -> CheckResult:
-    return check_source(_read(path), path)
+def check_file(path: str, include_paths=(), defines=None) -> CheckResult:
+    return check_source(_read(path), path, include_paths, defines)
 
 
 @dataclass
@@ -164,10 +171,10 @@ class CompiledShader:
 
 
 def compile_source(text: str, filename: str = "<input>", memory_bytes: int = DEFAULT_PIXEL_MEMORY,
-                   shader: str | None = None) -> CompiledShader:
+                   shader: str | None = None, include_paths=(), defines=None) -> CompiledShader:
     """Compile one shader of `text` through the whole back end (see module docstring)."""
     began = time.perf_counter()
-    result = check_source(text, filename)
+    result = check_source(text, filename, include_paths, defines)
     if not result.ok:
         first = result.errors[0]
         error = CompileError(first.message, first.span, first.notes)
@@ -194,5 +201,5 @@ def compile_source(text: str, filename: str = "<input>", memory_bytes: int = DEF
 
 
 def compile_file(path: str, memory_bytes: int = DEFAULT_PIXEL_MEMORY,
-                 shader: str | None = None) -> CompiledShader:
-    return compile_source(_read(path), path, memory_bytes, shader)
+                 shader: str | None = None, include_paths=(), defines=None) -> CompiledShader:
+    return compile_source(_read(path), path, memory_bytes, shader, include_paths, defines)

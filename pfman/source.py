@@ -17,6 +17,7 @@ class SourceFile:
     def __init__(self, name: str, text: str):
         self.name = name
         self.text = text
+        self.included_from: "Span | None" = None     # the #include that read this file
         self._line_starts = [0]
         for index, char in enumerate(text):
             if char == "\n":
@@ -70,8 +71,22 @@ class Span:
         return self.source.text[self.start:self.end]
 
     def to(self, other: "Span") -> "Span":
-        """The smallest span covering self and other (same file)."""
+        """The smallest span covering self and other (same file; from another
+        file -- a construct that runs into an included file -- just self)."""
+        if other.source is not self.source:
+            return self
         return Span(self.source, min(self.start, other.start), max(self.end, other.end))
+
+    @property
+    def order(self) -> tuple:
+        """A sort key in reading order across included files: the offsets of
+        the #include lines that lead here, then this span's start."""
+        key = [self.start]
+        source = self.source
+        while source.included_from is not None:
+            key.append(source.included_from.start)
+            source = source.included_from.source
+        return tuple(reversed(key))
 
     def describe(self) -> str:
         """`line:col-line:col`, used by dumps."""
