@@ -37,7 +37,7 @@ class Node:
 # Types as written
 @dataclass(eq=False)
 class TypeSpec(Node):
-    base: str                 # float fixed string void color point vector normal
+    base: str                 # float fixed string void color point vector normal matrix
     fixed_size: int | None = None
     fixed_exp: int | None = None
     signed: bool = True
@@ -138,8 +138,20 @@ class ArrayLit(Expr):
 
 
 @dataclass(eq=False)
+class Tuple(Expr):
+    """``(a, b, c)``: an untyped triple (or ``(m00, ..., m33)``), which takes
+    the type its context gives: ``color c = (1, 0, 0)``, ``P + (0, 0, 1)``."""
+    elements: list[Expr]
+
+
+@dataclass(eq=False)
 class ErrorExpr(Expr):
     """Placeholder where the parser could not read an expression."""
+
+
+#: ``array_size`` of a declaration written ``a[]`` (RenderMan's resizable
+#: arrays): the checker takes the size from the initialiser.
+UNSIZED = -1
 
 
 # --------------------------------------------------------------------------
@@ -153,7 +165,7 @@ class Stmt(Node):
 class Declarator(Node):
     name: str
     name_span: Span
-    array_size: int | None
+    array_size: int | None       # UNSIZED for ``a[]`` (the size comes from the initialiser)
     init: Expr | None
 
     def __post_init__(self) -> None:
@@ -260,6 +272,24 @@ class Empty(Stmt):
     pass
 
 
+@dataclass(eq=False)
+class ExternVar(Stmt):
+    """``extern point P;`` in a function body: the function uses the standard
+    parameter (or the enclosing shader's variable) of that name."""
+    typespec: TypeSpec
+    names: list[str]
+    name_spans: list[Span]
+
+
+@dataclass(eq=False)
+class Unavailable(Stmt):
+    """A statement form that PixelFlow cannot run (``gather``), parsed so that
+    the checker can refuse it with one clear error."""
+    keyword: str
+    body: Stmt | None = None
+    else_branch: Stmt | None = None
+
+
 # --------------------------------------------------------------------------
 # Top level
 @dataclass(eq=False)
@@ -276,7 +306,7 @@ class Param(Node):
 
 @dataclass(eq=False)
 class ShaderDef(Node):
-    kind: str            # "surface" or "light"
+    kind: str            # surface, light, displacement, volume or imager
     name: str
     name_span: Span
     params: list[Param]

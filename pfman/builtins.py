@@ -108,3 +108,49 @@ _TABLE = [
 ]
 
 BUILTINS: dict[str, Builtin] = {builtin.name: builtin for builtin in _TABLE}
+
+
+# ---------------------------------------------------------------------------
+# RenderMan built-ins that pfman refuses, and the rest of the RenderMan list.
+
+_RAYS = ("PixelFlow shades only the samples the rendering nodes found visible in each "
+         "region (seed 6.1.1); there is no scene to send rays into")
+#: name -> why PixelFlow cannot run it (one clear error, pfman.checker).
+UNAVAILABLE = {
+    **{name: f"ray tracing is not available on PixelFlow: {name}(): {_RAYS}"
+       for name in ("trace", "transmission", "visibility", "occlusion", "indirectdiffuse",
+                    "rayinfo", "isshadowray", "raylevel", "raydepth", "subsurface",
+                    "photonmap", "caustic", "irradiancecache", "areashadow")},
+    "gather": f"ray tracing is not available on PixelFlow: gather: {_RAYS}",
+    "bake": "bake() is not available on PixelFlow: a shader cannot write files",
+    "bake3d": "bake3d() is not available on PixelFlow: a shader cannot write files",
+    "texture3d": "texture3d() is not available on PixelFlow: it reads point clouds, which "
+                 "texture memory does not hold",
+    "surface": "surface() (reading the surface shader's variables) is not available on PixelFlow: "
+               "shaders of one sample pass values only through their outputs",
+    "displacement": "displacement() (reading the displacement shader's variables) is not available "
+                    "on PixelFlow: shaders of one sample pass values only through their outputs",
+    "atmosphere": "atmosphere() (reading the volume shader's variables) is not available on "
+                  "PixelFlow: shaders of one sample pass values only through their outputs",
+    "lightsource": "lightsource() (reading a light's variables) is not available on PixelFlow: "
+                   "lights hand the surfaces only L and Cl (seed 6.1.5.1)",
+    "incident": "incident() is not available on PixelFlow: there are no rays",
+    "opposite": "opposite() is not available on PixelFlow: there are no rays",
+}
+
+#: Every built-in function of the RenderMan Shading Language (RI 3.2 and the
+#: common later additions), so that a missing one is named as such.
+RENDERMAN_BUILTINS = frozenset("""
+radians degrees sin asin cos acos tan atan pow exp sqrt inversesqrt log log2 exp2 mod abs sign
+min max clamp mix floor ceil round step smoothstep filterstep spline Du Dv Deriv random noise
+pnoise cellnoise xcomp ycomp zcomp setxcomp setycomp setzcomp length normalize distance
+ptlined rotate area faceforward reflect refract fresnel transform vtransform ntransform depth
+calculatenormal comp setcomp ctransform determinant translate scale concat printf format match
+ambient diffuse specular specularbrdf phong texture environment shadow bump textureinfo
+attribute option rendererinfo arraylength push pop resize reserve filterwidth
+""".split()) | frozenset(UNAVAILABLE)
+
+
+def unavailable_reason(name: str) -> str:
+    """The error for a RenderMan feature PixelFlow cannot run."""
+    return UNAVAILABLE[name]

@@ -13,14 +13,14 @@ from __future__ import annotations
 
 from . import ast
 from . import widths
-from .builtins import BUILTINS, Builtin, Overload
+from .builtins import BUILTINS, RENDERMAN_BUILTINS, UNAVAILABLE, Builtin, Overload
 from .diagnostics import Note
 from .source import Span
-from .symbols import (CONSTANTS, ERROR_T, FUNCTION_GLOBALS, GLOBALS_BY_KIND, LIGHT_GLOBALS,
-                      SURFACE_GLOBALS, BodyContext, FunctionSignature, GlobalUse, Symbol,
+from .symbols import (CONSTANTS, ERROR_T, FUNCTION_GLOBALS, GLOBALS_BY_KIND, BodyContext,
+                      FunctionSignature, GlobalUse, Symbol,
                       describe_varying_symbol, is_error, literal_value)
-from .types import (BOOL_T, FLOAT, FLOAT_T, RENDERMAN_TYPES, STRING_T, VECTOR_T, FixedFormat, Type,
-                    format_number, in_range, max_value, min_value)
+from .types import (BOOL_T, FLOAT, FLOAT_T, MATRIX_T, RENDERMAN_TYPES, STRING_T, VECTOR_T, FixedFormat,
+                    Type, format_number, in_range, max_value, min_value)
 
 
 class ExpressionChecker:
@@ -53,8 +53,8 @@ class ExpressionChecker:
                 and {source.attribute, target.attribute} != {"transform_as_vector", "transform_as_normal"}:
             # vector <-> normal is allowed silently, as in RenderMan; points and
             # texture coordinates mixed with directions deserve a warning.
-            self.sink.warning(f"a {source.attribute} value is used as {what}, which is {target.attribute}; "
-                              f"it will be transformed as {target.attribute.replace('transform_as_', 'a ')}",
+            self.sink.warning(f"a {source.friendly()} value is used as {what}, which is a "
+                              f"{target.friendly()}; it will be transformed as a {target.friendly()}",
                               span)
         if target.is_fixed:
             self.check_fixed_constants(value, target.base)
@@ -69,7 +69,7 @@ class ExpressionChecker:
                                 f"{format_number(max_value(fmt))})",
                                 value.span)
             return
-        if isinstance(value, ast.ArrayLit):
+        if isinstance(value, (ast.ArrayLit, ast.Tuple)):
             for element in value.elements:
                 self.check_fixed_constants(element, fmt)
         elif isinstance(value, ast.Constructor):
@@ -125,7 +125,11 @@ class ExpressionChecker:
             if symbol is None:
                 return ERROR_T
         expr.symbol = symbol
-        if as_target:
+        if symbol.kind == "global" and not self.global_in_scope(symbol, expr, ctx, as_target):
+            return ERROR_T
+        if as_target and getattr(expr, "no_effect", False):
+            pass
+        elif as_target:
             if not symbol.writable:
                 if symbol.kind == "global":
                     self.sink.error(f"cannot assign to '{symbol.name}': it is a read-only standard parameter",
@@ -167,19 +171,15 @@ class ExpressionChecker:
         table = GLOBALS_BY_KIND[ctx.kind]
         std = table.get(name)
         if std is None:
-            other = SURFACE_GLOBALS.get(name) or LIGHT_GLOBALS.get(name)
+            other = FUNCTION_GLOBALS.get(name)
             if other is not None:
-                self.sink.error(f"'{name}' is not available in {ctx.kind} shaders", expr.span)
+                have = [k for k, table in GLOBALS_BY_KIND.items() if k and name in table]
+                self.sink.error(f"'{name}' is not available in {ctx.kind} shaders (it is a standard "
+                                f"parameter of {', '.join(have)} shaders)", expr.span)
             elif name in self.functions or name in BUILTINS:
                 self.sink.error(f"'{name}' is a function; call it as {name}(...)", expr.span)
             else:
                 self.sink.error(f"undefined name '{name}'", expr.span)
-            return None
-        if std.only_inside and ctx.kind is not None and std.only_inside not in ctx.inside \
-                and not (std.only_inside == "illuminance" and ctx.kind is None):
-            where = "an illuminance statement" if std.only_inside == "illuminance" else \
-                "an illuminate or solar statement"
-            self.sink.error(f"'{name}' is only defined inside {where}", expr.span)
             return None
         writable = std.writable
         if ctx.kind is None and name in ("Cl", "Ol"):
@@ -189,6 +189,23 @@ class ExpressionChecker:
         # Standard parameters are shared: cache in the outermost scope.
         ctx.scopes[0][name] = symbol
         return symbol
+
+    def global_in_scope(self, symbol: Symbol, expr: ast.Name, ctx: BodyContext, as_target: bool) -> bool:
+        """L, Cl and Ol exist only inside illuminance (surfaces) or illuminate /
+        solar (lights): False (reported) elsewhere.  A light may set L outside
+        them; that has no effect (``expr.no_effect``, a warning)."""
+        std = symbol.standard
+        if not std.only_inside or ctx.kind is None or std.only_inside in ctx.inside:
+            return True
+        if as_target and ctx.kind == "light" and symbol.name == "L":
+            self.sink.warning("'L' set outside illuminate or solar has no effect: a light without "
+                              "them is an ambient light, whose L is not used", expr.span)
+            expr.no_effect = True
+            return True
+        where = "an illuminance statement" if std.only_inside == "illuminance" else \
+            "an illuminate or solar statement"
+        self.sink.error(f"'{symbol.name}' is only defined inside {where}", expr.span)
+        return False
 
     def expr_Unary(self, expr: ast.Unary, ctx: BodyContext, expected) -> Type:
         t = self.check_expr(expr.operand, ctx, expected if expr.op != "!" else None)
@@ -350,6 +367,33 @@ class ExpressionChecker:
                                 f"(0 to {base.shape[0] - 1})", expr.index.span)
         return base.element()
 
+    def expr_Tuple(self, expr: ast.Tuple, ctx: BodyContext, expected) -> Type:
+        """``(a, b, c)``: numbers that take the type the context expects (a
+        color, point, vector, normal, float[3], a matrix for 16); without a
+        context a triple is a plain float[3] (arithmetic gives it the other
+        operand's type)."""
+        n = len(expr.elements)
+        fits = expected is not None and not is_error(expected) and expected.shape == (n,)
+        element = expected.scalar() if fits else None
+        types = [self.check_expr(e, ctx, element) for e in expr.elements]
+        self.set_uniformity(expr, expr.elements)
+        if any(is_error(t) for t in types):
+            return ERROR_T
+        for e, t in zip(expr.elements, types):
+            if not (t.is_numeric and not t.shape):
+                self.sink.error(f"each value of a parenthesised list must be a number, not "
+                                f"{t.friendly()}", e.span)
+                return ERROR_T
+        if fits and expected.is_numeric:
+            return Type(expected.base, (n,), expected.attribute, spelled=expected.spelled)
+        if n == 3:
+            return Type(FLOAT, (3,))
+        if n == 16:
+            return MATRIX_T
+        self.sink.error(f"a parenthesised list of {n} values needs a type here: write color(...), "
+                        f"point(...), vector(...) or an array literal {{...}}", expr.span)
+        return ERROR_T
+
     def expr_ArrayLit(self, expr: ast.ArrayLit, ctx: BodyContext, expected) -> Type:
         element_expected = expected.element() if expected is not None and expected.shape else None
         types = [self.check_expr(e, ctx, element_expected) for e in expr.elements]
@@ -428,8 +472,13 @@ class ExpressionChecker:
             for arg in expr.args:
                 self.check_expr(arg, ctx, None)
             self.set_uniformity(expr, expr.args)
-            if self.lookup(expr.name, ctx) is not None:
+            if expr.name in UNAVAILABLE:
+                self.sink.error(UNAVAILABLE[expr.name], expr.name_span)
+            elif self.lookup(expr.name, ctx) is not None:
                 self.sink.error(f"'{expr.name}' is a variable, not a function", expr.name_span)
+            elif expr.name in RENDERMAN_BUILTINS:
+                self.sink.error(f"'{expr.name}' is a RenderMan built-in function that pfman does not "
+                                f"provide", expr.name_span)
             else:
                 self.sink.error(f"undefined function '{expr.name}'; declare external functions with "
                                 f"'extern'", expr.name_span)
@@ -523,7 +572,7 @@ class ExpressionChecker:
         self.set_uniformity(expr, expr.args, extra)
         implicit = builtin.implicit_globals
         if builtin.surface_only:
-            if ctx.kind == "light":
+            if ctx.kind not in ("surface", None):
                 self.sink.error(f"'{builtin.name}' sums over the lights and is only available in surface "
                                 f"shaders", expr.name_span)
                 implicit = ()

@@ -38,7 +38,7 @@ Uniform/varying rule (RenderMan's defaults, plus inference for locals):
 from __future__ import annotations
 
 from . import ast
-from .builtins import BUILTINS
+from .builtins import BUILTINS, unavailable_reason
 from .check_expressions import ExpressionChecker
 from .diagnostics import DiagnosticSink, Note
 from .source import Span
@@ -97,6 +97,11 @@ class Checker(ExpressionChecker):
             self.sink.error(f"transformation attributes do not apply to '{spec.base}'", spec.span)
             return ERROR_T
         shape = t.shape
+        if array_size == ast.UNSIZED:
+            array_size = None
+            self.sink.error("an array parameter of a function needs a size: write float a[3] (pfman "
+                            "inlines functions and sizes every array at compile time)", spec.span)
+            return ERROR_T
         if array_size is not None:
             if spec.base == "void":
                 self.sink.error("'void' cannot be an array", spec.span)
@@ -201,7 +206,8 @@ class Checker(ExpressionChecker):
                     self.sink.warning(f"unused variable '{symbol.name}'", symbol.decl_span)
 
     def declare_shader_param(self, param: ast.Param, ctx: BodyContext, standard: dict) -> None:
-        ptype = self.resolve_typespec(param.typespec, param.array_size)
+        size = self.unsized_length(param.array_size, param.default, param.name, param.name_span)
+        ptype = self.resolve_typespec(param.typespec, size)
         if not is_error(ptype) and ptype.is_void:
             ptype = ERROR_T
         detail = param.typespec.detail
@@ -231,6 +237,17 @@ class Checker(ExpressionChecker):
         symbol.reads = 1
         param.symbol = symbol
         self.declare(symbol, ctx, param.name_span)
+
+    def unsized_length(self, size, init, name: str, span: Span):
+        """The array size of a declaration; ``a[]`` takes its initialiser's
+        (an array literal's number of elements), else an error."""
+        if size != ast.UNSIZED:
+            return size
+        if isinstance(init, (ast.ArrayLit, ast.Tuple)) and init.elements:
+            return len(init.elements)
+        self.sink.error(f"the size of '{name}[]' must come from an array literal initialiser, such as "
+                        f"{name}[] = {{1, 2, 3}}: pfman sizes every array at compile time", span)
+        return 1
 
     def declare(self, symbol: Symbol, ctx: BodyContext, span: Span) -> None:
         scope = ctx.scopes[-1]
@@ -271,7 +288,9 @@ class Checker(ExpressionChecker):
         if spec.output:
             self.sink.error("'output' applies to parameters, not local variables", spec.span)
         for declarator in stmt.declarators:
-            dtype = self.resolve_typespec(spec, declarator.array_size)
+            size = self.unsized_length(declarator.array_size, declarator.init, declarator.name,
+                                       declarator.name_span)
+            dtype = self.resolve_typespec(spec, size)
             if not is_error(dtype) and dtype.is_void:
                 dtype = ERROR_T
             key = id(declarator)
@@ -324,7 +343,8 @@ class Checker(ExpressionChecker):
         symbol = self.target_symbol(stmt.target)
         if stmt.op == "=":
             self.check_expr(stmt.value, ctx, target_type)
-            self.check_assignable(stmt.value, target_type, stmt.value.span, "the assignment target")
+            what = f"'{symbol.name}'" if symbol is not None else "the assignment target"
+            self.check_assignable(stmt.value, target_type, stmt.value.span, what)
             value_uniform = stmt.value.uniform
             notes = stmt.value.varying_origin or ()
         else:
@@ -354,6 +374,26 @@ class Checker(ExpressionChecker):
         self.check_expr(stmt.expr, ctx, None)
         if not isinstance(stmt.expr, ast.Call):
             self.sink.warning("this expression has no effect", stmt.expr.span)
+
+    def stmt_ExternVar(self, stmt: ast.ExternVar, ctx: BodyContext) -> None:
+        """``extern type name;``: a use of the standard parameter ``name``."""
+        declared = self.resolve_typespec(stmt.typespec)
+        table = GLOBALS_BY_KIND[ctx.kind]
+        for name, span in zip(stmt.names, stmt.name_spans):
+            std = table.get(name)
+            if std is None:
+                self.sink.error(f"extern variable '{name}' is not a standard parameter"
+                                f"{' of ' + ctx.kind + ' shaders' if ctx.kind else ''}: pfman "
+                                f"functions see the standard parameters (P, N, s, Ci...), not their "
+                                f"callers' variables; pass '{name}' as a parameter", span)
+            elif not is_error(declared) and (declared.shape != std.type.shape
+                                             or declared.attribute != std.type.attribute
+                                             or declared.is_string != std.type.is_string):
+                self.sink.error(f"extern variable '{name}' is declared {declared.friendly()}, but the "
+                                f"standard parameter '{name}' is a {std.type.friendly()}", span)
+
+    def stmt_Unavailable(self, stmt: ast.Unavailable, ctx: BodyContext) -> None:
+        self.sink.error(unavailable_reason(stmt.keyword), stmt.span)
 
     def check_condition(self, condition: ast.Expr, ctx: BodyContext, what: str) -> tuple | None:
         t = self.check_expr(condition, ctx, None)
@@ -481,6 +521,10 @@ class Checker(ExpressionChecker):
         if ctx.kind == "light":
             self.sink.error("'illuminance' is only allowed in surface shaders (lights use "
                             "'illuminate' or 'solar')", stmt.span)
+        elif ctx.kind not in ("surface", None):
+            self.sink.error(f"'illuminance' is only allowed in surface shaders: pfman runs the lights "
+                            f"for the surfaces of a region, not for {ctx.kind} shaders", stmt.span)
+            return                                  # its body would only add follow-on errors
         if "illuminance" in ctx.inside:
             self.sink.error("'illuminance' statements cannot be nested", stmt.span)
         ctx.uses_illuminance = True
@@ -505,6 +549,9 @@ class Checker(ExpressionChecker):
                             stmt.span)
         elif ctx.kind is None:
             self.sink.error(f"'{word}' is only allowed in light shaders, not in functions", stmt.span)
+        elif ctx.kind != "light":
+            self.sink.error(f"'{word}' is only allowed in light shaders, not in {ctx.kind} shaders",
+                            stmt.span)
         if "illuminate" in ctx.inside:
             self.sink.error("'illuminate' and 'solar' statements cannot be nested", stmt.span)
 

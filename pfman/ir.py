@@ -141,13 +141,13 @@ varying).
 
 Shaders and streams
 -------------------
-`IRShader`: ``name``, ``kind`` ("surface"/"light"), ``params`` (list of
+`IRShader`: ``name``, ``kind`` (surface, light, displacement, volume, imager), ``params`` (list of
 `IRParam`: name, Value, default Const or None, output flag), ``globals``
 (name -> Value for each standard parameter used), ``body`` (a Block).
 `IRShader.streams()` splits a surface's top-level items into
 [("pre_illum", items), ("illum", region), ("post_illum", items)] around its
-top-level `Illuminance` regions (seed 6.1.5.1); a light has one
-("light", items) stream.  Lowering hoists and fuses the shading models' light
+top-level `Illuminance` regions (seed 6.1.5.1); any other kind has one
+stream named after it: ("light", items), ("displacement", items)...  Lowering hoists and fuses the shading models' light
 loops so that most surfaces have exactly one illum stream; a shader with two
 illuminance regions that cannot be fused yields pre, illum, post, illum, post.
 
@@ -342,7 +342,7 @@ class IRShader:
     def streams(self) -> list:
         """[(stream name, items or region)]: see the module docstring."""
         if self.kind != "surface":
-            return [("light", list(self.body.items))]
+            return [(self.kind, list(self.body.items))]
         out, pending = [], []
         first = True
         for item in self.body.items:

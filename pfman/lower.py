@@ -307,6 +307,14 @@ class _Lowerer:
             current = self.emit("insert", t, uniform, [current, Const(Fraction(i), FLOAT_T), part], span)
         return current
 
+    def expr_Tuple(self, e):
+        """``(a, b, c)``: built like ``type(a, b, c)`` of the type the checker gave it."""
+        t = ir_type(e)
+        parts = [self.expr(x) for x in e.elements]
+        if all(isinstance(p, Const) for p in parts):
+            return Const(tuple(Const(p.value, t.element()).value for p in parts), t)
+        return self.build(parts, t, e.uniform, e.span)
+
     def expr_Constructor(self, e):
         t = ir_type(e)
         parts = [self.expr(x) for x in e.args]
@@ -432,6 +440,9 @@ class _Lowerer:
     def stmt_ExprStmt(self, s):
         self.expr(s.expr)
 
+    def stmt_ExternVar(self, s):
+        pass                    # a declaration only: the uses resolve to the standard parameter
+
     def stmt_VarDecl(self, s):
         for d in s.declarators:
             if not self.frames:
@@ -457,6 +468,8 @@ class _Lowerer:
 
     def stmt_Assign(self, s):
         target = s.target
+        if getattr(target, "no_effect", False):      # a light's L outside illuminate (checker)
+            return
         value = None
         if isinstance(target, ast.Index):
             value = self.expr(s.value)

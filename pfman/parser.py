@@ -1,9 +1,12 @@
 """Parser: tokens -> AST (recursive descent).
 
 Contract: `parse(source, sink) -> ast.Program` never raises for any input.
-Syntax errors go to the sink; the parser then resynchronises (at ';' or '}'
-inside bodies, at the next top-level item otherwise), so one compile reports
-several errors.  Nesting (statements + expressions) deeper than MAX_NESTING,
+Syntax errors go to the sink; the parser then resynchronises at the next
+';', ',', ')' or '}' of the construct it was in -- an argument of a call
+(at its ',' or ')'), a parameter of a shader or function (its ',', ';' or
+')'), a statement (its ';' or the '}' of its block), else the next top-level
+item -- so one mistake gives one error and a compile reports several
+independent ones.  Nesting (statements + expressions) deeper than MAX_NESTING,
 or expression trees deeper than MAX_NESTING, produce one diagnostic instead
 of a RecursionError.
 
@@ -15,19 +18,21 @@ base type).
 
     program      = { toplevel } EOF ;
     toplevel     = shader | function | extern ;
-    shader       = ( "surface" | "light" ) IDENT "(" [ params ] ")" block ;
+    shader       = shaderkind IDENT "(" [ params ] ")" block ;
+    shaderkind   = "surface" | "light" | "displacement" | "volume" | "imager" ;
+                   (* the last three are words only here: elsewhere identifiers *)
     function     = typespec IDENT "(" [ params ] ")" block ;
     extern       = "extern" typespec IDENT "(" [ params ] ")" ";" ;
     params       = param_group { ( ";" | "," ) param_group } [ ";" ] ;
     param_group  = typespec param { "," param } ;   (* ',' + a type starts a new group *)
-    param        = IDENT [ "[" INT "]" ] [ "=" expr ] ;
+    param        = IDENT [ "[" [ INT ] "]" ] [ "=" expr ] ;
 
     typespec     = { detail | "output" | attribute } basetype { attribute } ;
     detail       = "uniform" | "varying" ;
     attribute    = "transform_as_point" | "transform_as_vector"
                  | "transform_as_normal" | "transform_as_texture" | "unit" ;
     basetype     = "float" | "string" | "void" | "color" | "point" | "vector" | "normal"
-                 | [ "unsigned" ] "fixed" "<" INT "," [ "-" ] INT ">" ;
+                 | "matrix" | [ "unsigned" ] "fixed" "<" INT "," [ "-" ] INT ">" ;
 
     block        = "{" { statement } "}" ;
     statement    = block
@@ -40,10 +45,12 @@ base type).
                  | "illuminance" "(" [ STRING "," ] expr [ "," expr "," expr ] ")" statement
                  | "illuminate" "(" expr [ "," expr "," expr ] ")" statement
                  | "solar" "(" [ expr "," expr ] ")" statement
+                 | "extern" typespec IDENT { "," IDENT } ";"   (* a function's use of a global *)
+                 | "gather" "(" args ")" statement [ "else" statement ]   (* refused *)
                  | simple ";"
                  | ";" ;
     declaration  = typespec declarator { "," declarator } ";" ;
-    declarator   = IDENT [ "[" INT "]" ] [ "=" expr ] ;
+    declarator   = IDENT [ "[" [ INT ] "]" ] [ "=" expr ] ;   (* a[]: sized by its initialiser *)
     simple       = expr [ assign_op expr ] ;           (* assignment is a statement *)
     assign_op    = "=" | "+=" | "-=" | "*=" | "/=" ;
 
@@ -58,6 +65,7 @@ base type).
     primary      = NUMBER | STRING
                  | IDENT [ "(" [ args ] ")" ]
                  | "(" expr ")"
+                 | "(" expr "," expr { "," expr } ")"     (* untyped triple: its context's type *)
                  | "{" [ args ] "}"                       (* array literal *)
                  | basetype [ STRING ] "(" args ")"       (* constructor: color(1,0,0), point "shader" (0,0,0) *)
                  | basetype [ STRING ] unary ;            (* typecast: color noise(P) *)
@@ -74,13 +82,22 @@ from .source import Span
 
 MAX_NESTING = 256
 
-TYPE_WORDS = frozenset("float fixed unsigned string void color point vector normal".split())
+TYPE_WORDS = frozenset("float fixed unsigned string void color point vector normal matrix".split())
 ATTRIBUTE_WORDS = frozenset("transform_as_point transform_as_vector transform_as_normal "
                             "transform_as_texture unit".split())
 DETAIL_WORDS = frozenset(("uniform", "varying"))
 TYPESPEC_START = TYPE_WORDS | ATTRIBUTE_WORDS | DETAIL_WORDS | {"output"}
 ASSIGN_OPS = ("=", "+=", "-=", "*=", "/=")
-UNSUPPORTED_SHADER_KINDS = ("displacement", "volume", "imager", "atmosphere")
+#: Shader kinds that are plain identifiers outside a shader definition.
+CONTEXTUAL_SHADER_KINDS = ("displacement", "volume", "imager")
+#: Names some shaders use for kinds RenderMan spells differently, or cannot run here.
+OTHER_SHADER_KINDS = {
+    "atmosphere": "write 'volume' (atmosphere, interior and exterior shaders are volume shaders)",
+    "interior": "write 'volume' (atmosphere, interior and exterior shaders are volume shaders)",
+    "exterior": "write 'volume' (atmosphere, interior and exterior shaders are volume shaders)",
+    "transformation": "transformation shaders are not available on PixelFlow (they bend the "
+                      "geometry before rendering; pfman shades after visibility)",
+}
 
 BINARY_PRECEDENCE = {
     "||": 1, "&&": 2, "==": 3, "!=": 3,
@@ -203,11 +220,17 @@ class Parser:
         error_pos = self.pos
         self.pos = item_start
         depth = 0
+        parens = 0
         while self.tok.kind != "EOF":
             token = self.advance()
+            if token.kind == "OP" and token.text in ("(", ")") and depth == 0:
+                parens = max(0, parens + (1 if token.text == "(" else -1))
+                continue
             if token.kind != "OP":
-                if depth == 0 and self.pos > error_pos and token.kind == "KEYWORD" \
-                        and self.tok.text in ("surface", "light", "extern"):
+                if depth == 0 and self.pos > error_pos and self.at_shader_start():
+                    return
+                if depth == 0 and self.pos > error_pos and self.tok.kind == "KEYWORD" \
+                        and self.tok.text == "extern":
                     return
                 continue
             if token.text == "{":
@@ -216,23 +239,31 @@ class Parser:
                 depth -= 1
                 if depth <= 0 and self.pos > error_pos:
                     return
-            elif token.text == ";" and depth == 0 and self.pos > error_pos:
+            elif token.text == ";" and depth == 0 and parens == 0 and self.pos > error_pos:
                 return
+
+    def at_shader_start(self) -> bool:
+        """At ``surface``/``light``, or ``displacement``/``volume``/``imager`` NAME."""
+        token = self.tok
+        if token.kind == "KEYWORD" and token.text in ("surface", "light"):
+            return True
+        return token.kind == "IDENT" and token.text in CONTEXTUAL_SHADER_KINDS \
+            and self.peek().kind == "IDENT"
 
     def parse_toplevel(self) -> ast.Node | None:
         token = self.tok
-        if token.kind == "KEYWORD" and token.text in ("surface", "light"):
+        if self.at_shader_start():
             return self.parse_shader()
         if token.kind == "KEYWORD" and token.text == "extern":
             return self.parse_extern()
         if self.at_typespec_start():
             return self.parse_function()
-        if token.kind == "IDENT" and token.text in UNSUPPORTED_SHADER_KINDS:
-            self.sink.error(f"{token.text} shaders are not supported; pfman has surface and light shaders",
-                            token.span)
+        if token.kind == "IDENT" and token.text in OTHER_SHADER_KINDS and self.peek().kind == "IDENT":
+            self.sink.error(f"'{token.text}' is not a pfman shader kind: "
+                            f"{OTHER_SHADER_KINDS[token.text]}", token.span)
             raise ParseError()
-        self.sink.error(f"expected a shader ('surface' or 'light'), a function or an 'extern' "
-                        f"declaration, found {self.describe(token)}", token.span)
+        self.sink.error(f"expected a shader (surface, light, displacement, volume or imager), a "
+                        f"function or an 'extern' declaration, found {self.describe(token)}", token.span)
         raise ParseError()
 
     def parse_shader(self) -> ast.ShaderDef:
@@ -267,18 +298,32 @@ class Parser:
         params: list[ast.Param] = []
         typespec = None
         while not self.check(")") and self.tok.kind != "EOF":
-            if self.at_typespec_start():
-                typespec = self.parse_typespec()
-            elif typespec is None:
-                self.sink.error(f"expected a parameter type, found {self.describe(self.tok)}", self.tok.span)
-                raise ParseError()
-            name = self.expect_ident("a parameter name")
-            array_size = self.parse_array_size()
-            default = None
-            if self.match("="):
-                default = self.parse_expr()
-            end = default.span if default is not None else name.span
-            params.append(ast.Param(name.span.to(end), typespec, name.text, name.span, array_size, default))
+            try:
+                if self.at_typespec_start():
+                    typespec = self.parse_typespec()
+                elif typespec is None:
+                    self.sink.error(f"expected a parameter type, found {self.describe(self.tok)}",
+                                    self.tok.span)
+                    raise ParseError()
+                name = self.expect_ident("a parameter name")
+                array_size = self.parse_array_size(allow_unsized=True)
+                default = None
+                if self.match("="):
+                    default = self.parse_expr()
+                end = default.span if default is not None else name.span
+                params.append(ast.Param(name.span.to(end), typespec, name.text, name.span, array_size,
+                                        default))
+                if not (self.check(",") or self.check(";") or self.check(")")):
+                    self.sink.error(f"expected ',', ';' or ')' after parameter '{name.text}', found "
+                                    f"{self.describe(self.tok)}", self.tok.span)
+                    raise ParseError()
+            except ParseError:
+                # recover at this parameter's ',' or ';', or the list's ')'
+                stop = self.sync_to((",", ";", ")"))
+                if stop is None:
+                    raise
+                if stop == ")":
+                    break
             if self.match(","):
                 continue
             if self.match(";"):
@@ -288,9 +333,31 @@ class Parser:
         self.expect(")", "to close the parameter list")
         return params
 
-    def parse_array_size(self) -> int | None:
+    def sync_to(self, stops: tuple) -> str | None:
+        """Skip tokens, brackets balanced, up to one of ``stops`` at this
+        nesting level (not consumed; returned), or None at a '{' / '}' /
+        end of file that ends the construct."""
+        depth = 0
+        while self.tok.kind != "EOF":
+            text = self.tok.text if self.tok.kind == "OP" else None
+            if depth == 0 and text in stops:
+                return text
+            if text in ("(", "["):
+                depth += 1
+            elif text in (")", "]"):
+                if depth == 0:
+                    return None
+                depth -= 1
+            elif text in ("{", "}") or (text == ";" and ";" not in stops):
+                return None
+            self.advance()
+        return None
+
+    def parse_array_size(self, allow_unsized: bool = False) -> int | None:
         if not self.match("["):
             return None
+        if allow_unsized and self.match("]"):
+            return ast.UNSIZED
         token = self.tok
         if token.kind != "NUMBER" or token.value.denominator != 1 or token.value < 1:
             self.sink.error("array size must be a positive integer constant", token.span)
@@ -440,16 +507,39 @@ class Parser:
             if token.text == "else":
                 self.sink.error("'else' without a matching 'if'", token.span)
                 raise ParseError()
+            if token.text == "extern":
+                return self.parse_extern_variables()
+        if token.kind == "IDENT" and token.text == "gather" and self.peek().text == "(":
+            return self.parse_gather()
         statement = self.parse_simple()
         self.expect(";", "after the statement")
         return statement
+
+    def parse_extern_variables(self) -> ast.ExternVar:
+        keyword = self.advance()
+        typespec = self.parse_typespec()
+        names = [self.expect_ident("a variable name")]
+        self.parse_array_size(allow_unsized=True)
+        while self.match(","):
+            names.append(self.expect_ident("a variable name"))
+            self.parse_array_size(allow_unsized=True)
+        end = self.expect(";", "after the extern declaration")
+        return ast.ExternVar(keyword.span.to(end.span), typespec, [n.text for n in names],
+                             [n.span for n in names])
+
+    def parse_gather(self) -> ast.Unavailable:
+        keyword = self.advance()
+        self.parse_paren_args("gather")
+        body = self.parse_statement()
+        else_branch = self.parse_statement() if self.match("else") else None
+        return ast.Unavailable(keyword.span, "gather", body, else_branch)
 
     def parse_declaration(self) -> ast.VarDecl:
         typespec = self.parse_typespec()
         declarators = []
         while True:
             name = self.expect_ident("a variable name")
-            array_size = self.parse_array_size()
+            array_size = self.parse_array_size(allow_unsized=True)
             init = None
             if self.match("="):
                 init = self.parse_expr()
@@ -623,11 +713,20 @@ class Parser:
         return expr
 
     def parse_args_until(self, closer: str, what: str) -> tuple[list[ast.Expr], Token]:
+        """``a, b, ...`` up to ``closer``; a bad argument is reported and
+        skipped up to its ',' or the closer (an ErrorExpr takes its place)."""
         args: list[ast.Expr] = []
         if not self.check(closer):
-            args.append(self.parse_expr())
-            while self.match(","):
-                args.append(self.parse_expr())
+            while True:
+                start = self.tok.span
+                try:
+                    args.append(self.parse_expr())
+                except ParseError:
+                    if self.sync_to((",", closer)) is None:
+                        raise
+                    args.append(ast.ErrorExpr(start))
+                if not self.match(","):
+                    break
         close = self.expect(closer, f"to close the {what}")
         return args, close
 
@@ -649,10 +748,11 @@ class Parser:
         if token.kind == "OP" and token.text == "(":
             self.advance()
             inner = self.parse_expr()
-            if self.check(","):
-                self.sink.error("a parenthesised list needs a type name: write color(...), point(...) "
-                                "or an array literal {...}", self.tok.span)
-                raise ParseError()
+            if self.check(","):                        # (a, b, c): an untyped triple
+                self.advance()
+                rest, close = self.parse_args_until(")", "parenthesised list")
+                elements = [inner] + rest
+                return self.finish(ast.Tuple(token.span.to(close.span), elements), *elements)
             self.expect(")", "to close the parenthesis")
             return inner
         if token.kind == "OP" and token.text == "{":

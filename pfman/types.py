@@ -21,6 +21,10 @@ separate `uniform` flag (see checker.py), because the same type is used for both
 RenderMan's color/point/vector/normal are 3-element float arrays with the
 attribute: color = float[3] (no attribute), point = transform_as_point float[3],
 vector = transform_as_vector float[3], normal = transform_as_normal float[3].
+A matrix is 16 floats, row by row (RenderMan's row-vector convention: a point
+p transforms as p * M), with the attribute ``matrix``: arithmetic with a
+scalar is componentwise, ``*`` and ``/`` between two matrices are the matrix
+product and the product with the inverse.
 """
 from __future__ import annotations
 
@@ -31,6 +35,7 @@ from fixedfloat.fixed_format import FixedFormat
 
 TRANSFORM_ATTRIBUTES = ("transform_as_point", "transform_as_vector",
                         "transform_as_normal", "transform_as_texture")
+MATRIX_ATTRIBUTE = "matrix"      # a 4x4 matrix (not a transformation attribute one can write)
 
 
 @dataclass(frozen=True)
@@ -132,10 +137,20 @@ class Type:
             text += f"[{n}]"
         return text
 
+    @property
+    def is_matrix(self) -> bool:
+        return self.attribute == MATRIX_ATTRIBUTE and self.shape == (16,)
+
     def friendly(self) -> str:
-        """The RenderMan name when the user wrote one (`color`, `point`...), else the pfman spelling."""
-        if self.spelled and self.shape == (3,):
-            return self.spelled
+        """The RenderMan name (`color`, `point`, `normal`, `matrix`...) when the
+        type is one, else the pfman spelling: messages use the user's names."""
+        if self.is_matrix:
+            return "matrix"
+        if self.shape == (3,) and self.base == FLOAT:
+            if self.spelled:
+                return self.spelled
+            if self.attribute in RENDERMAN_NAMES:
+                return RENDERMAN_NAMES[self.attribute]
         return str(self)
 
 
@@ -148,7 +163,13 @@ POINT_T = Type(FLOAT, (3,), "transform_as_point", spelled="point")
 VECTOR_T = Type(FLOAT, (3,), "transform_as_vector", spelled="vector")
 NORMAL_T = Type(FLOAT, (3,), "transform_as_normal", spelled="normal")
 
-RENDERMAN_TYPES = {"color": COLOR_T, "point": POINT_T, "vector": VECTOR_T, "normal": NORMAL_T}
+MATRIX_T = Type(FLOAT, (16,), MATRIX_ATTRIBUTE, spelled="matrix")
+
+RENDERMAN_TYPES = {"color": COLOR_T, "point": POINT_T, "vector": VECTOR_T, "normal": NORMAL_T,
+                   "matrix": MATRIX_T}
+#: The RenderMan type name of a float[3] with each transformation attribute.
+RENDERMAN_NAMES = {"transform_as_point": "point", "transform_as_vector": "vector",
+                   "transform_as_normal": "normal"}
 
 
 def format_number(value: Fraction) -> str:
