@@ -197,7 +197,7 @@ def run_info(args) -> int:
     if text is None:
         return EXIT_USAGE
     try:
-        compiled = compile_source(text, args.file, **preprocessor_options(args))
+        compiled = compile_source(text, args.file, shader=args.shader, **preprocessor_options(args))
         lights = []
         for spec in args.light or []:
             path, _, sets = spec.partition(":")
@@ -230,6 +230,7 @@ def add_info_command(subparsers) -> None:
     parser.add_argument("--fast", action="store_true",
                         help="use mathlib's fast variants (seed 6.1.4) for the timing")
     parser.add_argument("--json", action="store_true", help="print JSON")
+    parser.add_argument("--shader", default=None, help="the shader to describe when the file has several")
     add_preprocessor_options(parser)
     parser.set_defaults(handler=run_info)
 

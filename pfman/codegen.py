@@ -204,7 +204,8 @@ class _Gen:
                 self.w(f"{self.host(v)} = h.value(U[{p.name!r}], T[{self.typ(v.type)}])")
         for name, v in sh.globals.items():
             if v.uniform:
-                self.w(f"{self.host(v)} = h.value(0, T[{self.typ(v.type)}])")
+                default = _const_src(host.UNIFORM_GLOBAL_DEFAULTS.get(name, 0))
+                self.w(f"{self.host(v)} = h.value(U.get({name!r}, {default}), T[{self.typ(v.type)}])")
         if sh.kind == "light":
             self.w("E.begin('light')")
             self.light_prologue()
@@ -705,6 +706,9 @@ def uniform_values(compiled, uniforms: dict | None = None) -> dict:
     out = {}
     given = dict(uniforms or {})
     names = {p.name for p in shader.params}
+    for name, v in shader.globals.items():      # uniform standard parameters (time, a light's P...)
+        if v.uniform and name in given and name not in names:
+            out[name] = given.pop(name)
     unknown = sorted(set(given) - names)
     if unknown:
         raise KeyError(f"{shader.name} has no parameter {', '.join(map(repr, unknown))}; "

@@ -46,6 +46,10 @@ from sim.mathcalls import call_math
 from .types import BOOL, FLOAT, STRING, FixedFormat
 
 BINARY = ("add", "sub", "mul", "div", "mod")
+#: Values of the uniform standard parameters a shader's uniforms do not give
+#: (pfman.symbols): colours have 3 components; an area light's sample point
+#: faces +z; E, time, dtime and the rest are 0.
+UNIFORM_GLOBAL_DEFAULTS = {"ncomps": 3, "N": (0, 0, 1), "Ng": (0, 0, 1)}
 COMPARE = ("lt", "le", "gt", "ge", "eq", "ne")
 #: Functions of floats the array evaluates with mathlib (MathCall); the host too.
 MATHLIB_CALLS = frozenset({"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "exp2",

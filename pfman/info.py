@@ -8,8 +8,8 @@ pixel-memory map (pfman.allocate), the bytes free of the PE's 256, and the
 cycles and microseconds of one 128x64 region for the given uniform values.
 Cycles do not depend on the pixels or the region size (SIMD: every PE runs
 every instruction), so they are measured on a small region.  A surface is run
-with the given lights (none: its illum streams then run zero times); a light
-is run on its own.
+with the given lights (none: its illum streams then run zero times); a light,
+displacement, volume or imager is run on its own (pfman.stages).
 """
 from __future__ import annotations
 
@@ -19,6 +19,7 @@ from fixedfloat.costs import cycles_to_us
 from sim import Region, run
 
 from .ir import Const
+from . import stages
 from .runtime import Shader
 
 #: Measuring region: cycles are the same as on 128x64 (see module doc).
@@ -49,16 +50,19 @@ def describe(compiled, uniforms: dict, lights: list, variant: str = "exact") -> 
                        "detail": "uniform" if p.value.uniform else "varying",
                        "default": _default_text(p)})
     region = Region(MEASURE_W, MEASURE_H)
+    n = region.lanes
+    i = np.arange(n)
+    inputs = {"s": (i % MEASURE_W + 0.5) / MEASURE_W, "t": (i // MEASURE_W + 0.5) / MEASURE_H,
+              "P": np.tile([0.0, 0.0, 3.0], (n, 1)), "N": np.tile([0.0, 0.0, -1.0], (n, 1)),
+              "I": np.tile([0.0, 0.0, 1.0], (n, 1)), "Cs": np.ones((n, 3)),
+              "Os": np.ones((n, 3)), "dPdu": np.tile([1.0, 0, 0], (n, 1)),
+              "dPdv": np.tile([0, 1.0, 0], (n, 1))}
     if shader.kind == "surface":
-        n = region.lanes
-        i = np.arange(n)
-        inputs = {"s": (i % MEASURE_W + 0.5) / MEASURE_W, "t": (i // MEASURE_W + 0.5) / MEASURE_H,
-                  "P": np.tile([0.0, 0.0, 3.0], (n, 1)), "N": np.tile([0.0, 0.0, -1.0], (n, 1)),
-                  "I": np.tile([0.0, 0.0, 1.0], (n, 1)), "Cs": np.ones((n, 3)),
-                  "Os": np.ones((n, 3)), "dPdu": np.tile([1.0, 0, 0], (n, 1)),
-                  "dPdv": np.tile([0, 1.0, 0], (n, 1))}
         result = shader.run(region, uniforms, [(Shader(c, variant=variant), u) for c, u in lights],
                             inputs)
+        parts, cycles = result.parts, result.total
+    elif shader.kind in stages.ALONE_KINDS:
+        result = shader.run(region, uniforms, (), stages.sample_inputs(shader, region, inputs))
         parts, cycles = result.parts, result.total
     else:
         parts = [(name, run(s, region).total) for name, s in shader.streams(uniforms)]

@@ -48,10 +48,10 @@ from fixedfloat import Fixed, Float
 from fixedfloat.costs import CLOCK_HZ, cycles_to_us
 from sim import Region, isa, run as sim_run
 
-from . import codegen
+from . import codegen, stages
 from .ir import Block, Const, Illuminate, sub_blocks, walk_ops
 from .pipeline import compile_file
-from .symbols import LIGHT_GLOBALS, SURFACE_GLOBALS
+from .symbols import FUNCTION_GLOBALS
 
 PS_BYTES = 12          # the surface position handed to the lights (3 x binary32)
 
@@ -185,7 +185,7 @@ class Shader:
                     continue              # an output, or L/Cl: written by the streams
             store_value(region, at, v.type, data)
         for name in list(inputs):        # standard globals this shader does not read
-            if name in SURFACE_GLOBALS or name in LIGHT_GLOBALS:
+            if name in FUNCTION_GLOBALS:
                 inputs.pop(name)
         if inputs:
             raise KeyError(f"{self.name} has no varying input {', '.join(sorted(inputs))}; it "
@@ -209,12 +209,18 @@ class Shader:
         return out
 
     def run(self, region, uniforms=None, lights=(), inputs=None, engine=None) -> RunResult:
-        """Shade ``region`` (see module doc)."""
-        if self.kind != "surface":
-            raise TypeError(f"run() shades with a surface; {self.name} is a {self.kind}")
+        """Shade ``region`` (see module doc); a displacement, volume or imager
+        runs alone on it (pfman.stages, which also chains them with a surface)."""
         if engine is not None:
             with ff.engine(engine):
                 return self.run(region, uniforms, lights, inputs)
+        if self.kind in stages.ALONE_KINDS and not lights:
+            result = RunResult()
+            stages.run_alone(self, region, uniforms, inputs, result)
+            return result
+        if self.kind != "surface":
+            raise TypeError(f"run() shades with a surface, or runs a displacement, volume or imager "
+                            f"alone (no lights); {self.name} is a {self.kind}")
         lights = [(lt, u) if isinstance(lt, Shader) else (Shader(lt), u) for lt, u in lights]
         inputs = dict(inputs or {})
         P = inputs.get("P")
@@ -385,6 +391,8 @@ def region_cost(compiled, uniforms=None, lights=STANDARD_LIGHTS, variant: str = 
     inputs = sample_inputs(width, height) if inputs is None else inputs
     if shader.kind == "surface":
         cycles = shader.run(region, uniforms, [_light(x) for x in lights], inputs).total
+    elif shader.kind in stages.ALONE_KINDS:
+        cycles = shader.run(region, uniforms, (), stages.sample_inputs(shader, region, inputs)).total
     else:
         P = inputs.get("P")
         shader.load_inputs(region, {"Ps": P} if shader.fixed_address("Ps") else {}, uniforms)
