@@ -10,16 +10,29 @@ Parameter kinds:
   "num"    numeric scalar or array; all "num" arguments of a call must have the
            same shape or be scalars (componentwise, scalars broadcast)
   "triple" a 3-element numeric array (color, point, vector, normal, float[3]...)
+  "matrix" a matrix
   "string" a string (texture or coordinate-space name)
+  "var"    a variable the call writes (an output argument: setcomp's first,
+           option's second...); its type is checked by the built-in's rule
+  "any"    any value (printf's and format's arguments)
 Result kinds:
-  "float", "color", "point", "vector", "normal"  fixed result types
+  "float", "color", "point", "vector", "normal", "matrix", "string", "void"
+               fixed result types
   "same"       the unified type of the "num" arguments; fixed-point is kept and
                its format comes from pfman.widths.builtin_info
   "same_float" the unified shape of the "num" arguments, as float
   "unit_arg0"  the type of argument 0 (a triple, its attribute kept) marked `unit`
   "arg0"       the type of argument 0
+  "derivative" the type of argument 0 as float, a point becoming a vector
+               (Du(P) is a vector; Du(color) a color)
   "context"    float, or a 3-element array when the context asks for one
                (`color noise(P)`, `color c = texture("x")`) -- RenderMan's rule
+
+``special`` names the rule of pfman.check_builtins for a built-in whose
+arguments are more than a list of kinds (texture options and channels, the
+spline bases, output arguments, host-only strings); ``prelude`` marks the
+built-ins written in the shading language itself (pfman.prelude): they cost
+what their operations cost.
 """
 from __future__ import annotations
 
@@ -41,6 +54,8 @@ class Builtin:
     surface_only: bool = False         # contains an implicit loop over the lights
     implicit_globals: tuple[str, ...] = ()   # standard parameters read implicitly
     keeps_fixed: bool = False          # fixed-point arguments stay fixed (see widths)
+    special: str | None = None         # pfman.check_builtins rule (see module doc)
+    prelude: bool = False              # written in the shading language (pfman.prelude)
 
     def describe_overloads(self) -> str:
         def one(overload: Overload) -> str:
@@ -65,7 +80,8 @@ _TABLE = [
     _b("atan", _F1, _F2), _b("atan2", _F2),
     _b("exp", _F1), _b("exp2", _F1),
     _b("log", _F1, _F2), _b("log2", _F1),
-    _b("pow", _F2), _b("sqrt", _F1),
+    _b("pow", _F2, (("num", "float"), "same_float")), _b("sqrt", _F1),
+    _b("inversesqrt", _F1, prelude=True), _b("round", _F1, prelude=True),
     _b("radians", _F1), _b("degrees", _F1),
     # generic numeric, fixed-point preserving
     _b("abs", (("num",), "same"), keeps_fixed=True),
@@ -79,20 +95,61 @@ _TABLE = [
     _b("mix", (("num", "num", "float"), "same_float"), (("num", "num", "num"), "same_float")),
     _b("step", (("float", "float"), "float")),
     _b("smoothstep", (("float", "float", "float"), "float")),
-    # noise, 1-3 D (a point counts as 3 D)
+    # noise, 1-3 D (a point counts as 3 D); cellnoise: constant in each unit cell
     _b("noise", (("float",), "context"), (("float", "float"), "context"),
        (("triple",), "context"), (("triple", "float"), "context")),
+    _b("cellnoise", (("float",), "context"), (("float", "float"), "context"),
+       (("triple",), "context"), (("triple", "float"), "context")),
+    _b("random", ((), "context"), special="random"),
+    _b("spline", Overload(("float", "num", "num", "num", "num"), "same_float", variadic=True),
+       special="spline"),
+    # derivatives: differences between neighbouring samples of the region (pfman.neighbours)
+    _b("Du", (("num",), "derivative"), special="derivative"),
+    _b("Dv", (("num",), "derivative"), special="derivative"),
+    _b("Deriv", (("num", "float"), "derivative"), prelude=True),
+    _b("area", (("triple",), "float"), prelude=True),
+    _b("calculatenormal", (("triple",), "normal"), prelude=True),
+    _b("filterstep", (("float", "float"), "float"), (("float", "float", "float"), "float"),
+       special="filterstep", prelude=True),
     # geometry
     _b("length", (("triple",), "float")),
     _b("normalize", (("triple",), "unit_arg0")),
     _b("distance", (("triple", "triple"), "float")),
     _b("faceforward", (("triple", "triple"), "arg0"), (("triple", "triple", "triple"), "arg0")),
     _b("reflect", (("triple", "triple"), "vector")),
-    _b("transform", (("string", "triple"), "point"), (("string", "string", "triple"), "point")),
-    _b("vtransform", (("string", "triple"), "vector"), (("string", "string", "triple"), "vector")),
-    _b("ntransform", (("string", "triple"), "normal"), (("string", "string", "triple"), "normal")),
+    *(_b(name, (("string", "triple"), result), (("string", "string", "triple"), result),
+         (("matrix", "triple"), result), (("string", "matrix", "triple"), result))
+      for name, result in (("transform", "point"), ("vtransform", "vector"), ("ntransform", "normal"))),
     _b("xcomp", (("triple",), "float")), _b("ycomp", (("triple",), "float")),
-    _b("zcomp", (("triple",), "float")), _b("comp", (("triple", "float"), "float")),
+    _b("zcomp", (("triple",), "float")),
+    _b("comp", (("triple", "float"), "float"), (("matrix", "float", "float"), "float")),
+    _b("setcomp", (("var", "float", "float"), "void"), (("var", "float", "float", "float"), "void"),
+       special="setcomp"),
+    *(_b(name, (("var", "float"), "void"), special="setcomp")
+      for name in ("setxcomp", "setycomp", "setzcomp")),
+    _b("ptlined", (("triple", "triple", "triple"), "float"), prelude=True),
+    _b("refract", (("triple", "triple", "float"), "vector"), prelude=True),
+    _b("fresnel", (("triple", "triple", "float", "var", "var"), "void"),
+       (("triple", "triple", "float", "var", "var", "var", "var"), "void"), prelude=True),
+    _b("depth", (("triple",), "float"), prelude=True),
+    _b("ctransform", (("string", "triple"), "color"), (("string", "string", "triple"), "color"),
+       prelude=True),
+    # matrices (host values: pfman.host)
+    _b("determinant", (("matrix",), "float")),
+    _b("translate", (("matrix", "triple"), "matrix")),
+    _b("rotate", (("matrix", "float", "triple"), "matrix")),
+    _b("scale", (("matrix", "triple"), "matrix")),
+    # strings and queries: uniform, on the host
+    _b("concat", Overload(("string", "string"), "string", variadic=True), special="strings"),
+    _b("format", (("string",), "string"), Overload(("string", "any"), "string", variadic=True),
+       special="strings"),
+    _b("match", (("string", "string"), "float"), special="strings"),
+    _b("printf", (("string",), "void"), Overload(("string", "any"), "void", variadic=True),
+       special="strings"),
+    *(_b(name, (("string", "var"), "float"), special="query")
+      for name in ("option", "attribute", "rendererinfo")),
+    _b("textureinfo", (("string", "string", "var"), "float"), special="query"),
+    _b("arraylength", (("any",), "float"), special="arraylength"),
     # shading models: each hides a loop over the lights (an implicit illuminance)
     _b("ambient", ((), "color"), always_varying=True, surface_only=True, implicit_globals=("Cl",)),
     _b("diffuse", (("triple",), "color"), always_varying=True, surface_only=True,
@@ -101,13 +158,26 @@ _TABLE = [
        implicit_globals=("P", "L", "Cl")),
     _b("phong", (("triple", "triple", "float"), "color"), always_varying=True, surface_only=True,
        implicit_globals=("P", "L", "Cl")),
-    # texture(name), texture(name, s, t), texture(name, s1,t1, s2,t2, s3,t3, s4,t4)
+    # texture(name), texture(name, s, t), texture(name, s1,t1, s2,t2, s3,t3, s4,t4);
+    # each may end with ("option", value) pairs, and name may be map[channel]
     _b("texture", (("string",), "context"), (("string", "float", "float"), "context"),
        (("string",) + ("float",) * 8, "context"),
-       always_varying=True, implicit_globals=("s", "t")),
+       always_varying=True, implicit_globals=("s", "t"), special="texture"),
+    _b("environment", (("string", "triple"), "context"), always_varying=True, special="texture"),
+    _b("shadow", (("string", "triple"), "context"), always_varying=True, special="texture"),
 ]
 
 BUILTINS: dict[str, Builtin] = {builtin.name: builtin for builtin in _TABLE}
+
+#: Built-ins a shader's own function of the same name replaces: the
+#: RenderMan ones pfman took on for compatibility with existing shaders,
+#: which often define their own versions of them.
+SHADOWABLE = frozenset({"inversesqrt", "round", "cellnoise", "random", "spline", "Du", "Dv", "Deriv",
+                        "area", "calculatenormal", "filterstep", "setcomp", "setxcomp", "setycomp",
+                        "setzcomp", "ptlined", "refract", "fresnel", "depth", "ctransform",
+                        "determinant", "translate", "rotate", "scale", "concat", "format", "match",
+                        "printf", "option", "attribute", "rendererinfo", "textureinfo", "arraylength",
+                        "environment", "shadow"})
 
 
 # ---------------------------------------------------------------------------
@@ -146,7 +216,7 @@ min max clamp mix floor ceil round step smoothstep filterstep spline Du Dv Deriv
 pnoise cellnoise xcomp ycomp zcomp setxcomp setycomp setzcomp length normalize distance
 ptlined rotate area faceforward reflect refract fresnel transform vtransform ntransform depth
 calculatenormal comp setcomp ctransform determinant translate scale concat printf format match
-ambient diffuse specular specularbrdf phong texture environment shadow bump textureinfo
+ambient diffuse specular specularbrdf phong texture environment shadow bump textureinfo inverse
 attribute option rendererinfo arraylength push pop resize reserve filterwidth
 """.split()) | frozenset(UNAVAILABLE)
 

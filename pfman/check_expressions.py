@@ -14,16 +14,17 @@ from __future__ import annotations
 from . import ast
 from . import widths
 from .builtins import BUILTINS, RENDERMAN_BUILTINS, UNAVAILABLE, Builtin, Overload
+from .check_builtins import MATRIX_FUNCTIONS, BuiltinRules
 from .diagnostics import Note
 from .source import Span
 from .symbols import (CONSTANTS, ERROR_T, FUNCTION_GLOBALS, GLOBALS_BY_KIND, BodyContext,
                       FunctionSignature, GlobalUse, Symbol,
                       describe_varying_symbol, is_error, literal_value)
-from .types import (BOOL_T, FLOAT, FLOAT_T, MATRIX_T, RENDERMAN_TYPES, STRING_T, VECTOR_T, FixedFormat,
-                    Type, format_number, in_range, max_value, min_value)
+from .types import (BOOL_T, FLOAT, FLOAT_T, MATRIX_T, RENDERMAN_TYPES, STRING_T, VECTOR_T, VOID_T,
+                    FixedFormat, Type, format_number, in_range, max_value, min_value)
 
 
-class ExpressionChecker:
+class ExpressionChecker(BuiltinRules):
     # ------------------------------------------------------------------
     # assignability
     def check_assignable(self, value: ast.Expr, target: Type, span: Span, what: str) -> bool:
@@ -175,7 +176,8 @@ class ExpressionChecker:
             if other is not None:
                 have = [k for k, table in GLOBALS_BY_KIND.items() if k and name in table]
                 self.sink.error(f"'{name}' is not available in {ctx.kind} shaders (it is a standard "
-                                f"parameter of {', '.join(have)} shaders)", expr.span)
+                                f"parameter of {', '.join(have)} shaders)", expr.span
+                                ).missing_global = name
             elif name in self.functions or name in BUILTINS:
                 self.sink.error(f"'{name}' is a function; call it as {name}(...)", expr.span)
             else:
@@ -308,6 +310,8 @@ class ExpressionChecker:
             if not t.is_numeric:
                 self.sink.error(f"'{op}' needs numbers, not {t.friendly()}", side.span)
                 return ERROR_T
+        if left.is_matrix or right.is_matrix:
+            return self.matrix_arithmetic(op, left_expr, right_expr, span, expr)
         if left.shape and right.shape and left.shape != right.shape:
             self.sink.error(f"'{op}' on arrays of different shapes: {left.friendly()} and {right.friendly()}",
                             span)
@@ -323,6 +327,45 @@ class ExpressionChecker:
                 self.set_width(expr, info)
             return Type(info.format, shape, attribute)
         return Type(FLOAT, shape, attribute)
+
+    def matrix_arithmetic(self, op: str, left_expr, right_expr, span, expr) -> Type:
+        """Matrices: + and - componentwise, and with a scalar * and /
+        componentwise; matrix * matrix is the product, m / n is m times the
+        inverse of n, x / m is x times the inverse of m (``expr.matrix_op``,
+        host operations: both operands uniform)."""
+        left, right = left_expr.type, right_expr.type
+        both = left.is_matrix and right.is_matrix
+        scalar_side = (not left.shape) or (not right.shape)
+        matrix_op = None
+        if op in "+-" and both:
+            pass
+        elif op in "*/" and scalar_side and left.is_matrix:
+            pass
+        elif op == "*" and scalar_side and right.is_matrix:
+            pass
+        elif op == "*" and both:
+            matrix_op = "matmul"
+        elif op == "/" and both:
+            matrix_op = "matdiv"
+        elif op == "/" and not left.shape and right.is_matrix:
+            matrix_op = "scalar_div_matrix"
+        else:
+            self.sink.error(f"'{op}' between {left.friendly()} and {right.friendly()}: a matrix "
+                            f"takes + and - with a matrix, * and / with a matrix or a number (a "
+                            f"point is moved by transform(m, p))", span)
+            return ERROR_T
+        if matrix_op is not None:
+            if expr is None:
+                self.sink.error(f"'{op}=' on matrices: write m = m {op} n", span)
+                return ERROR_T
+            for side in (left_expr, right_expr):
+                if side.uniform is False:
+                    self.sink.error(f"a matrix product or inverse runs on the host, which computes "
+                                    f"uniform matrices only; this operand is varying", side.span,
+                                    list(side.varying_origin or ()))
+                    return ERROR_T
+            expr.matrix_op = matrix_op
+        return MATRIX_T
 
     def expr_Conditional(self, expr: ast.Conditional, ctx: BodyContext, expected) -> Type:
         self.check_condition(expr.condition, ctx, "'?:'")
@@ -432,7 +475,7 @@ class ExpressionChecker:
         self.check_space(expr, target)
         if len(types) == 1:
             self.check_assignable(expr.args[0], target, expr.args[0].span, f"a {target.friendly()}")
-            return target
+            return self.in_color_space(expr, target, ctx)
         if target.shape and len(types) == target.shape[0] and len(target.shape) == 1:
             for arg, t in zip(expr.args, types):
                 if not (t.is_numeric and not t.shape):
@@ -441,7 +484,7 @@ class ExpressionChecker:
                     return ERROR_T
                 if target.is_fixed:
                     self.check_fixed_constants(arg, target.base)
-            return target
+            return self.in_color_space(expr, target, ctx)
         expected_count = f"1 or {target.shape[0]}" if target.shape else "1"
         self.sink.error(f"{target.friendly()}(...) takes {expected_count} value(s), not {len(types)}", expr.span)
         return ERROR_T
@@ -459,12 +502,26 @@ class ExpressionChecker:
             return ERROR_T
         self.check_space(expr, target)
         self.check_assignable(expr.operand, target, expr.operand.span, f"a {target.friendly()}")
-        return target
+        return self.in_color_space(expr, target, ctx)
+
+    def in_color_space(self, expr, target: Type, ctx: BodyContext) -> Type:
+        """A colour written in another space (``color "hsv" (h, s, v)``) is
+        converted to rgb (check_builtins.color_space_call); others are as they are."""
+        if expr.space is None or expr.space == "rgb" or target.friendly() != "color":
+            return target
+        if isinstance(expr, ast.Constructor):
+            plain = ast.Constructor(expr.span, expr.typespec, None, expr.args)
+        else:
+            plain = ast.Cast(expr.span, expr.typespec, None, expr.operand)
+        uniform, origin = expr.uniform, expr.varying_origin
+        result = self.color_space_call(expr, expr.space, plain, ctx)
+        expr.uniform, expr.varying_origin = uniform, origin
+        return result
 
     # ------------------------------------------------------------------
     # calls
     def expr_Call(self, expr: ast.Call, ctx: BodyContext, expected) -> Type:
-        signature = self.functions.get(expr.name)
+        signature = self.functions.get(expr.name)     # a user's function wins over a SHADOWABLE built-in
         if signature is not None:
             return self.check_user_call(expr, signature, ctx)
         builtin = BUILTINS.get(expr.name)
@@ -473,7 +530,7 @@ class ExpressionChecker:
                 self.check_expr(arg, ctx, None)
             self.set_uniformity(expr, expr.args)
             if expr.name in UNAVAILABLE:
-                self.sink.error(UNAVAILABLE[expr.name], expr.name_span)
+                self.sink.error(UNAVAILABLE[expr.name], expr.name_span).refusal = expr.name
             elif self.lookup(expr.name, ctx) is not None:
                 self.sink.error(f"'{expr.name}' is a variable, not a function", expr.name_span)
             elif expr.name in RENDERMAN_BUILTINS:
@@ -564,6 +621,8 @@ class ExpressionChecker:
             use.written = True
 
     def check_builtin_call(self, expr: ast.Call, builtin: Builtin, ctx: BodyContext, expected) -> Type:
+        if builtin.special or builtin.prelude:
+            return self.special_call(expr, builtin, ctx, expected)
         expr.callee = builtin
         types = [self.check_expr(arg, ctx, None) for arg in expr.args]
         extra = None
@@ -586,6 +645,12 @@ class ExpressionChecker:
         for overload in builtin.overloads:
             result = self.match_overload(expr, builtin, overload, types, expected)
             if result is not None:
+                if builtin.name in MATRIX_FUNCTIONS and expr.uniform is False:
+                    self.sink.error(f"'{builtin.name}' runs on the host, which computes uniform "
+                                    f"matrices only; this argument is varying",
+                                    next(a.span for a in expr.args if a.uniform is False),
+                                    list(expr.varying_origin or ()))
+                    return ERROR_T
                 return result
         shown = ", ".join(t.friendly() for t in types)
         self.sink.error(f"no version of '{builtin.name}' takes ({shown}); it takes "
@@ -614,6 +679,9 @@ class ExpressionChecker:
             elif kind == "string":
                 if not t.is_string:
                     return None
+            elif kind == "matrix":
+                if not t.is_matrix:
+                    return None
         shape = ()
         for i in generic:
             if types[i].shape:
@@ -631,8 +699,12 @@ class ExpressionChecker:
             return Type(FLOAT, types[0].shape, types[0].attribute, True)
         if result == "context":
             if expected is not None and not is_error(expected) and expected.is_triple:
-                return Type(FLOAT, (3,), expected.attribute)
+                return Type(FLOAT, (3,), expected.attribute, spelled=expected.spelled)
             return FLOAT_T
+        if result == "void":
+            return VOID_T
+        if result == "string":
+            return STRING_T
         attribute = next((types[i].attribute for i in generic if types[i].attribute), None)
         if result == "same" and builtin.keeps_fixed and generic and all(types[i].is_fixed or
                                                                         literal_value(expr.args[i]) is not None

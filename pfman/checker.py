@@ -38,7 +38,8 @@ Uniform/varying rule (RenderMan's defaults, plus inference for locals):
 from __future__ import annotations
 
 from . import ast
-from .builtins import BUILTINS, unavailable_reason
+from .builtins import BUILTINS, SHADOWABLE, unavailable_reason
+from .prelude import PREFIX as PRELUDE_PREFIX
 from .check_expressions import ExpressionChecker
 from .diagnostics import DiagnosticSink, Note
 from .source import Span
@@ -115,29 +116,35 @@ class Checker(ExpressionChecker):
 
     def collect_signatures(self) -> None:
         for item in self.program.items:
-            if not isinstance(item, (ast.FunctionDef, ast.ExternDecl)):
-                continue
-            if item.name in BUILTINS:
-                self.sink.error(f"'{item.name}' is a built-in function and cannot be redefined", item.name_span)
-                continue
-            if item.name in self.functions:
-                previous = self.functions[item.name].node
-                self.sink.error(f"function '{item.name}' is already defined", item.name_span,
-                                [Note("previous definition is here", previous.name_span)])
-                continue
-            return_type = self.resolve_typespec(item.return_type, allow_void=True)
-            params = []
-            for param in item.params:
-                ptype = self.resolve_typespec(param.typespec, param.array_size)
-                if ptype.is_void:
-                    ptype = ERROR_T
-                params.append((param.name, ptype, param.typespec.detail, param.typespec.output))
-                if param.default is not None:
-                    self.sink.error("function parameters cannot have default values", param.default.span)
-            signature = FunctionSignature(item.name, "extern" if isinstance(item, ast.ExternDecl) else "function",
-                                          return_type, item.return_type.detail == "varying", params, item)
-            item.signature = signature
-            self.functions[item.name] = signature
+            if isinstance(item, (ast.FunctionDef, ast.ExternDecl)):
+                self.add_signature(item)
+
+    def add_signature(self, item) -> None:
+        """Record the signature of a function or extern declaration."""
+        from_prelude = item.span.source.name.startswith("<pfman prelude")
+        if item.name in SHADOWABLE:
+            pass                      # the file's own definition replaces the built-in
+        elif item.name in BUILTINS or (item.name.startswith(PRELUDE_PREFIX) and not from_prelude):
+            self.sink.error(f"'{item.name}' is a built-in function and cannot be redefined", item.name_span)
+            return
+        if item.name in self.functions:
+            previous = self.functions[item.name].node
+            self.sink.error(f"function '{item.name}' is already defined", item.name_span,
+                            [Note("previous definition is here", previous.name_span)])
+            return
+        return_type = self.resolve_typespec(item.return_type, allow_void=True)
+        params = []
+        for param in item.params:
+            ptype = self.resolve_typespec(param.typespec, param.array_size)
+            if ptype.is_void:
+                ptype = ERROR_T
+            params.append((param.name, ptype, param.typespec.detail, param.typespec.output))
+            if param.default is not None:
+                self.sink.error("function parameters cannot have default values", param.default.span)
+        signature = FunctionSignature(item.name, "extern" if isinstance(item, ast.ExternDecl) else "function",
+                                      return_type, item.return_type.detail == "varying", params, item)
+        item.signature = signature
+        self.functions[item.name] = signature
 
     # ------------------------------------------------------------------
     def check_body(self, owner, kind: str | None) -> None:
@@ -155,7 +162,7 @@ class Checker(ExpressionChecker):
                 break
             inferred.update(ctx.new_varying)
             varying_loops |= ctx.new_varying_loops
-        for diagnostic in trial.diagnostics:
+        for diagnostic in self.refusals_first(trial.diagnostics):
             if diagnostic.severity == "error":
                 self.sink.error(diagnostic.message, diagnostic.span, diagnostic.notes)
             else:
@@ -166,6 +173,35 @@ class Checker(ExpressionChecker):
             owner.signature.uses_illuminance = ctx.uses_illuminance
             owner.signature.calls = ctx.calls
         owner.calls = ctx.calls
+
+    @staticmethod
+    def refusals_first(diagnostics: list) -> list:
+        """A body that uses a feature PixelFlow cannot run (``refusal`` set on
+        the diagnostic: ray tracing, bake...) reports that, once per feature,
+        and nothing else: its other problems do not matter on PixelFlow.  The
+        standard parameters a shader kind lacks (``missing_global``) are one
+        error at the first, the others named in notes."""
+        refusals, seen = [], set()
+        for d in diagnostics:
+            feature = getattr(d, "refusal", None)
+            if feature is not None and feature not in seen:
+                seen.add(feature)
+                refusals.append(d)
+        if refusals:
+            return refusals
+        out, first, named = [], None, set()
+        for d in diagnostics:
+            name = getattr(d, "missing_global", None)
+            if name is None:
+                out.append(d)
+            elif first is None:
+                first = d
+                named.add(name)
+                out.append(d)
+            elif name not in named:
+                named.add(name)
+                first.notes.append(Note(f"'{name}' is not available either", d.span))
+        return out
 
     def _check_owner(self, owner, ctx: BodyContext) -> None:
         ctx.scopes.append({})
@@ -226,7 +262,9 @@ class Checker(ExpressionChecker):
         else:
             uniform = detail != "varying"
         if param.default is not None:
+            ctx.uniform_target = uniform
             self.check_expr(param.default, ctx, ptype)
+            ctx.uniform_target = False
             self.check_assignable(param.default, ptype, param.default.span, f"parameter '{param.name}'")
             if uniform and param.default.uniform is False:
                 self.sink.error(f"the default value of uniform parameter '{param.name}' is varying",
@@ -305,7 +343,9 @@ class Checker(ExpressionChecker):
             if not uniform and detail == "inferred":
                 symbol.varying_notes = ctx.inferred_varying[key]
             if declarator.init is not None:
+                ctx.uniform_target = spec.detail == "uniform"
                 self.check_expr(declarator.init, ctx, dtype)
+                ctx.uniform_target = False
                 self.check_assignable(declarator.init, dtype, declarator.init.span, f"'{declarator.name}'")
             declarator.symbol = symbol
             if declarator.init is not None:
@@ -342,7 +382,9 @@ class Checker(ExpressionChecker):
         target_type = self.check_expr(stmt.target, ctx, None, as_target=True)
         symbol = self.target_symbol(stmt.target)
         if stmt.op == "=":
+            ctx.uniform_target = symbol is not None and symbol.detail == "uniform"
             self.check_expr(stmt.value, ctx, target_type)
+            ctx.uniform_target = False
             what = f"'{symbol.name}'" if symbol is not None else "the assignment target"
             self.check_assignable(stmt.value, target_type, stmt.value.span, what)
             value_uniform = stmt.value.uniform
@@ -393,7 +435,7 @@ class Checker(ExpressionChecker):
                                 f"standard parameter '{name}' is a {std.type.friendly()}", span)
 
     def stmt_Unavailable(self, stmt: ast.Unavailable, ctx: BodyContext) -> None:
-        self.sink.error(unavailable_reason(stmt.keyword), stmt.span)
+        self.sink.error(unavailable_reason(stmt.keyword), stmt.span).refusal = stmt.keyword
 
     def check_condition(self, condition: ast.Expr, ctx: BodyContext, what: str) -> tuple | None:
         t = self.check_expr(condition, ctx, None)

@@ -210,6 +210,9 @@ def run_info(args) -> int:
         return EXIT_ERRORS
     try:
         described = info.describe(compiled, uniforms, lights, "fast" if args.fast else "exact")
+    except codegen.CodegenError as e:
+        print(e.diagnostic.render() if e.span is not None else f"pfman: error: {e}", file=sys.stderr)
+        return EXIT_ERRORS
     except (KeyError, ValueError, TypeError, MemoryError, NotImplementedError) as e:
         print(f"pfman: error: {e}", file=sys.stderr)
         return EXIT_ERRORS

@@ -43,6 +43,10 @@ from fixedfloat.rounding import rounding
 from sim import isa, vector
 from sim.mathcalls import call_math
 
+from .host_frame import (Context, determinant, emit_map, emit_texture, emit_transform,  # noqa: F401
+                         host_answer, inverse, matmul, random_seed, rotate_matrix,
+                         scalar_matrix, scale_matrix, space_matrix, table, transform_program,
+                         transform_value, translate_matrix)
 from .types import BOOL, FLOAT, STRING, FixedFormat
 
 BINARY = ("add", "sub", "mul", "div", "mod")
@@ -53,8 +57,9 @@ UNIFORM_GLOBAL_DEFAULTS = {"ncomps": 3, "N": (0, 0, 1), "Ng": (0, 0, 1)}
 COMPARE = ("lt", "le", "gt", "ge", "eq", "ne")
 #: Functions of floats the array evaluates with mathlib (MathCall); the host too.
 MATHLIB_CALLS = frozenset({"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "exp2",
-                           "log", "log2", "pow", "sqrt", "noise", "min", "max", "clamp", "mix",
-                           "step", "smoothstep", "abs", "sign", "floor", "ceil", "mod"})
+                           "log", "log2", "pow", "sqrt", "noise", "cellnoise", "min", "max",
+                           "clamp", "mix", "step", "smoothstep", "abs", "sign", "floor", "ceil",
+                           "mod"})
 
 
 def count(t) -> int:
@@ -197,13 +202,21 @@ def logic(op, a, b=None):
     return (a and b) if op == "and" else (a or b)
 
 
-def index(a, i):
-    return a[int(i)]
+def index(a, i, t=None):
+    """Element ``i`` of host array ``a`` (a row of ``count(t)`` numbers when
+    the element type ``t`` is itself an array: host arrays are flat)."""
+    if t is None or not t.shape:
+        return a[int(i)]
+    n = count(t)
+    return value(list(_elems(a, len(a)))[int(i) * n:(int(i) + 1) * n], t)
 
 
 def insert(a, i, x, t):
+    """Host array ``a`` of type ``t`` with element ``i`` (a row, for an array
+    of arrays) replaced by ``x``."""
     items = list(_elems(a, count(t)))
-    items[int(i)] = x
+    row = count(t) // t.shape[0] if t.shape else 1
+    items[int(i) * row:(int(i) + 1) * row] = _elems(x, row)
     return value(items, t)
 
 
@@ -254,7 +267,7 @@ def _math(name: str, n: int, args, variant: str):
         else:
             if name == "atan" and len(args) == 2:
                 name = "atan2"
-            if name == "noise" and len(args) == 1 and isinstance(args[0], np.ndarray):
+            if name in ("noise", "cellnoise") and len(args) == 1 and isinstance(args[0], np.ndarray):
                 args = list(args[0])                      # noise(point): three coordinates
             out = call_math(name, *[_lanes(a, n) for a in args], variant=variant)
     return _host(out)
@@ -272,14 +285,29 @@ _EXACT = {"min": min, "max": max, "clamp": lambda x, lo, hi: min(max(x, lo), hi)
           "mod": lambda a, b: a - b * math.floor(a / b) if b != 0 else Fraction(0)}
 
 
+#: Matrix functions on the host (pfman.host_frame): name -> function of the host values.
+_MATRIX = {
+    "matmul": lambda a, b: matmul(a, b),
+    "matdiv": lambda a, b: matmul(a, inverse(b)),
+    "scalar_div_matrix": lambda x, m: matmul(scalar_matrix(x), inverse(m)),
+    "scalar_matrix": scalar_matrix,
+    "determinant": determinant,
+    "translate": lambda m, v: matmul(translate_matrix(v), m),
+    "scale": lambda m, v: matmul(scale_matrix(v), m),
+    "rotate": lambda m, angle, axis: matmul(rotate_matrix(angle, axis), m),
+}
+
+
 def call(name, t, *args, variant: str = "exact"):
     """A uniform builtin or mathlib call on the host, result in type ``t`` (see
     module doc); ``variant`` is mathlib's ("exact" or "fast")."""
-    if name in ("transform", "vtransform", "ntransform"):   # one coordinate space (codegen)
-        return value(args[-1], t)
     if name in ("xcomp", "ycomp", "zcomp", "comp"):
         k = {"xcomp": 0, "ycomp": 1, "zcomp": 2}.get(name)
-        return value(args[0][int(args[1]) if k is None else k], t)
+        if k is None:
+            k = int(args[1]) if len(args) == 2 else 4 * int(args[1]) + int(args[2])
+        return value(args[0][k], t)
+    if name in _MATRIX:
+        return value(_MATRIX[name](*args), t)
     n = count(t)
     if t.base != FLOAT:
         if name not in _EXACT:
@@ -295,6 +323,16 @@ def call(name, t, *args, variant: str = "exact"):
         scale = np.float32(math.pi / 180 if name == "radians" else 180 / math.pi)
         return value(np.asarray(args[0], dtype=np.float32) * scale, t)
     raise NotImplementedError(f"the host cannot evaluate uniform {name}() yet")
+
+
+def host_call(name, ctx, t, *args):
+    """A uniform op of callee_kind "host" in type ``t`` (pfman.host_frame)."""
+    return value(host_answer(name, ctx, count(t), t.base == STRING, *args), t)
+
+
+def transform(ctx, how, t, source, target, p):
+    """A uniform transform of ``p`` from ``source`` to ``target`` (pfman.host_frame)."""
+    return value(transform_value(ctx, how, source, target, p), t)
 
 
 def cone_cosine(angle, variant: str = "exact") -> float:
@@ -365,13 +403,17 @@ def form(opcode: str, attrs: dict, t, operands: list, variant: str = "exact"):
     if opcode == "select":
         return "select", list(operands), {}
     if opcode == "index":
-        return "index", list(operands), {}
+        return "index", [*operands, t], {}
     if opcode == "insert":
         return "insert", [*operands, t], {}
     if opcode == "call":
         if attrs.get("callee_kind") == "extern":
             raise NotImplementedError("uniform calls of external functions are not supported yet")
         callee = attrs["callee"]
+        if attrs.get("callee_kind") == "host":          # needs the frame: pfman.host_frame
+            return "host_call", [callee, Source("CTX"), t, *operands], {}
+        if callee == "transform":
+            return "transform", [Source("CTX"), attrs["how"], t, *operands], {}
         kwargs = {"variant": variant} if callee in MATHLIB_CALLS else {}
         return "call", [callee, t, *operands], kwargs
     raise NotImplementedError(f"uniform op {opcode!r} is not supported yet")

@@ -20,6 +20,7 @@ from sim import Region, run
 
 from .ir import Const
 from . import stages
+from .environment import DEFAULT as DEFAULT_ENVIRONMENT
 from .runtime import Shader
 
 #: Measuring region: cycles are the same as on 128x64 (see module doc).
@@ -57,15 +58,17 @@ def describe(compiled, uniforms: dict, lights: list, variant: str = "exact") -> 
               "I": np.tile([0.0, 0.0, 1.0], (n, 1)), "Cs": np.ones((n, 3)),
               "Os": np.ones((n, 3)), "dPdu": np.tile([1.0, 0, 0], (n, 1)),
               "dPdv": np.tile([0, 1.0, 0], (n, 1))}
+    env = DEFAULT_ENVIRONMENT.with_textures({})      # empty texture memory: lookups give their fill
     if shader.kind == "surface":
         result = shader.run(region, uniforms, [(Shader(c, variant=variant), u) for c, u in lights],
-                            inputs)
+                            inputs, env=env)
         parts, cycles = result.parts, result.total
     elif shader.kind in stages.ALONE_KINDS:
-        result = shader.run(region, uniforms, (), stages.sample_inputs(shader, region, inputs))
+        result = shader.run(region, uniforms, (), stages.sample_inputs(shader, region, inputs),
+                            env=env)
         parts, cycles = result.parts, result.total
     else:
-        parts = [(name, run(s, region).total) for name, s in shader.streams(uniforms)]
+        parts = [(name, run(s, region).total) for name, s in shader.streams(uniforms, env=env)]
         cycles = sum(c for _, c in parts)
     return {"shader": compiled.name, "kind": compiled.kind, "file": compiled.filename,
             "parameters": params, "memory_map": compiled.memory_map,

@@ -327,6 +327,7 @@ class IRParam:
     value: Value
     default: Any = None           # Const, or a Block computing it (non-constant default), or None
     output: bool = False
+    default_space: tuple | None = None   # (space, how): the default is given in that space
 
 
 @dataclass(eq=False)

@@ -54,14 +54,15 @@ from .diagnostics import Diagnostic
 from .exits import (CompilerSymbol, ExitContext, early_return, escaping_exits, loop_exits,
                     returns_varying, span_of)
 from .fuse_lights import fuse_light_loops
+from .lower_builtins import LOWERED, BuiltinLowering, ir_type
 from .ir import Block, Const, If, Illuminance, Illuminate, IRParam, IRShader, Loop, Op, Value
-from .symbols import CONSTANTS, SURFACE_GLOBALS, literal_value
+from .symbols import CONSTANTS, GLOBALS_BY_KIND, SURFACE_GLOBALS, literal_value
 from .types import BOOL_T, COLOR_T, FLOAT, FLOAT_T, STRING_T, FixedFormat, Type
 
 #: Builtins evaluated by mathlib on the array (seed 6.1.4); their scratch
 #: memory comes from pfman.scratch.call_scratch_bytes.
 MATHLIB_FUNCTIONS = frozenset({"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "exp2",
-                               "log", "log2", "pow", "sqrt", "noise"})
+                               "log", "log2", "pow", "sqrt", "noise", "cellnoise"})
 SHADING_MODELS = frozenset({"ambient", "diffuse", "specular", "phong"})
 
 _BINARY = {"+": "add", "-": "sub", "*": "mul", "/": "div", "%": "mod", ".": "dot", "^": "cross",
@@ -82,18 +83,11 @@ class CompileError(Exception):
         super().__init__(self.diagnostic.render())
 
 
-def ir_type(expr: ast.Expr) -> Type:
-    t = expr.type
-    if t is not None and t.is_fixed and expr.fixed_final is not None:
-        return Type(expr.fixed_final, t.shape, t.attribute, t.unit)
-    return t
-
-
 def same_type(a: Type, b: Type) -> bool:
     return a.base == b.base and a.shape == b.shape
 
 
-class _Lowerer:
+class _Lowerer(BuiltinLowering):
     def __init__(self, shader: ast.ShaderDef):
         self.shader = shader
         self.values: dict = {}          # symbol key -> Value
@@ -132,6 +126,8 @@ class _Lowerer:
         src_uniform = isinstance(operand, Const) or operand.uniform
         if target.is_string:
             return operand
+        if target.is_matrix and not operand.type.shape:     # matrix m = x: x times the identity
+            return self.scalar_matrix(operand, uniform, span)
         if src_uniform and not uniform:
             return self.emit("broadcast", target, False, [operand], span)
         if same_type(operand.type, target):
@@ -139,6 +135,20 @@ class _Lowerer:
         if isinstance(operand, Const) and uniform and not target.is_bool:
             return Const(operand.value, target)
         return self.emit("convert", target, uniform, [operand], span)
+
+    def scalar_matrix(self, operand, uniform, span):
+        from .types import MATRIX_T
+        if isinstance(operand, Const):
+            zero = Fraction(0)
+            return self.convert(Const(tuple(operand.value if k % 5 == 0 else zero for k in range(16)),
+                                      MATRIX_T), MATRIX_T, uniform, span)
+        operand = self.to_float(operand, uniform, span)
+        if operand.uniform:
+            value = self.emit("call", MATRIX_T, True, [operand], span, callee="scalar_matrix",
+                              callee_kind="builtin")
+            return self.convert(value, MATRIX_T, uniform, span)
+        zero = Const(Fraction(0), FLOAT_T)
+        return self.build([operand if k % 5 == 0 else zero for k in range(16)], MATRIX_T, False, span)
 
     def to_float(self, operand, uniform, span):
         t = operand.type
@@ -179,6 +189,27 @@ class _Lowerer:
             if kind == "global":
                 self.globals[symbol.name] = value
         return value
+
+    def fold_spaced_default(self, expr: ast.Expr) -> tuple:
+        """(Const or None, space): a default written in a named space, such as
+        ``point "shader" (0, 0, 0)``, folds to its value in that space, and
+        ``space`` = (space name, how) tells the generated code to take it to
+        current space with the frame's matrix (pfman.codegen); other defaults
+        fold as ``fold_default`` does, with space None."""
+        space = getattr(expr, "space", None)
+        if isinstance(expr, (ast.Constructor, ast.Cast)) and space and space != "rgb" \
+                and getattr(expr, "space_call", None) is None:
+            t = ir_type(expr)
+            how = "matrix" if t.is_matrix else {"transform_as_vector": "vector",
+                                                "transform_as_normal": "normal"}.get(t.attribute, "point")
+            expr.space = None
+            try:
+                value = self.fold_default(expr)
+            finally:
+                expr.space = space
+            if value is not None and (t.is_matrix or t.shape == (3,)):
+                return value, (space, how)
+        return self.fold_default(expr), None
 
     def fold_default(self, expr: ast.Expr) -> Const | None:
         """A parameter default as a `Const`: lowered into a block of its own and
@@ -248,6 +279,10 @@ class _Lowerer:
         return self.emit("neg", ir_type(e), e.uniform, [a if e.uniform else self.on_array(a, e.span)], e.span)
 
     def expr_Binary(self, e):
+        if getattr(e, "matrix_op", None):            # a matrix product or inverse (host)
+            args = [self.to_float(self.expr(x), True, e.span) for x in (e.left, e.right)]
+            return self.emit("call", ir_type(e), True, args, e.span, callee=e.matrix_op,
+                             callee_kind="builtin")
         return self.binary(e.op, self.expr(e.left), self.expr(e.right), ir_type(e), e.uniform, e.span)
 
     def binary(self, op, a, b, result_type, uniform, span):
@@ -283,18 +318,25 @@ class _Lowerer:
         return self.convert(index, INDEX_T, False, span)
 
     def expr_Index(self, e):
-        base = self.expr(e.base)
-        index = self.expr(e.index)
-        if not e.uniform:
-            base = self.on_array(base, e.span)
-            index = self.varying_index(index, e.span)
-        return self.emit("index", ir_type(e), e.uniform, [base, index], e.span)
+        return self.index_value(self.expr(e.base), self.expr(e.index), ir_type(e), e.uniform, e.span)
+
+    def index_value(self, base, index, t, uniform, span):
+        """``base[index]`` of type ``t``: a varying read of a uniform array with a
+        varying index keeps the array on the host (codegen: TableLookup)."""
+        if not uniform:
+            if not (isinstance(base, Const) or base.uniform) or (isinstance(index, Const)
+                                                               or index.uniform):
+                base = self.on_array(base, span)
+            index = self.varying_index(index, span)
+        return self.emit("index", t, uniform, [base, index], span)
 
     def expr_ArrayLit(self, e):
         t = ir_type(e)
         parts = [self.expr(x) for x in e.elements]
         if all(isinstance(p, Const) for p in parts):
-            return Const(tuple(p.value for p in parts), t)
+            row = count_of(t.element())
+            return Const(tuple(p.value if row == 1 or isinstance(p.value, tuple)
+                               else (p.value,) * row for p in parts), t)
         return self.build(parts, t, e.uniform, e.span)
 
     def build(self, parts, t, uniform, span):
@@ -316,12 +358,13 @@ class _Lowerer:
         return self.build(parts, t, e.uniform, e.span)
 
     def expr_Constructor(self, e):
+        if getattr(e, "space_call", None) is not None:      # a colour in another space
+            return self.expr(e.space_call)
         t = ir_type(e)
         parts = [self.expr(x) for x in e.args]
         if e.space:
             parts_value = parts[0] if len(parts) == 1 else self.build(parts, t, e.uniform, e.span)
-            return self.emit("call", t, e.uniform, [Const(e.space, STRING_T), parts_value], e.span,
-                             callee="transform", callee_kind="builtin")
+            return self.spaced(e, parts_value, t)
         if len(parts) == 1:
             return self.convert(parts[0], t, e.uniform, e.span)
         if all(isinstance(p, Const) for p in parts):
@@ -329,11 +372,25 @@ class _Lowerer:
         return self.build(parts, t, e.uniform, e.span)
 
     def expr_Cast(self, e):
+        if getattr(e, "space_call", None) is not None:      # a colour in another space
+            return self.expr(e.space_call)
         value = self.convert(self.expr(e.operand), ir_type(e), e.uniform, e.span)
         if e.space:
-            return self.emit("call", ir_type(e), e.uniform, [Const(e.space, STRING_T), value], e.span,
-                             callee="transform", callee_kind="builtin")
+            return self.spaced(e, value, ir_type(e))
         return value
+
+    def spaced(self, e, value, t):
+        """``point "shader" (...)``: the value, given in that space, in current space."""
+        if t.is_matrix:
+            how = "matrix"
+        else:
+            how = {"transform_as_vector": "vector", "transform_as_normal": "normal"}.get(
+                t.attribute, "point")
+        if t.shape != (3,) and not t.is_matrix:
+            return value
+        value = self.convert(value, t, e.uniform, e.span)
+        return self.transform_op([Const(e.space, STRING_T), Const("current", STRING_T), value],
+                                 how, e, t)
 
     def expr_Call(self, e):
         callee = e.callee
@@ -351,7 +408,11 @@ class _Lowerer:
             raise CompileError(f"calls to '{e.name}' are not supported by the back end yet", e.name_span)
         if e.name in SHADING_MODELS:
             return self.shading_model(e)
+        if e.name in LOWERED:
+            return self.lower_builtin(e)
         args = [self.expr(a) for a in e.args]
+        if e.name in ("noise", "cellnoise") and e.type.is_triple:
+            return self.triple_noise(e, [self.to_float(a, e.uniform, e.span) for a in args])
         if e.name == "texture" and len(args) == 1:
             # texture(name) reads the standard s and t (builtins: implicit_globals):
             # pass them explicitly so the globals are listed and live at the lookup
@@ -397,7 +458,7 @@ class _Lowerer:
     def global_value(self, name, span) -> Value:
         value = self.values.get(("global", name))
         if value is None:
-            std = SURFACE_GLOBALS[name]
+            std = GLOBALS_BY_KIND[self.shader.kind].get(name) or SURFACE_GLOBALS[name]
             value = Value(std.type, std.uniform, "global", name, None, span)
             self.values[("global", name)] = value
             self.globals[name] = value
@@ -724,6 +785,13 @@ class _Lowerer:
             self.light_depth -= 1
 
 
+def count_of(t: Type) -> int:
+    n = 1
+    for k in t.shape:
+        n *= k
+    return n
+
+
 def _uniform(operand) -> bool:
     return isinstance(operand, Const) or operand.uniform
 
@@ -733,8 +801,8 @@ def lower_shader(shader: ast.ShaderDef, filename: str = "<input>", source=None) 
     params = []
     for p in shader.params:
         value = lowerer.symbol_value(p.symbol, p.name_span)
-        default = lowerer.fold_default(p.default) if p.default is not None else None
-        params.append(IRParam(p.name, value, default, bool(p.symbol.output)))
+        default, space = lowerer.fold_spaced_default(p.default) if p.default is not None else (None, None)
+        params.append(IRParam(p.name, value, default, bool(p.symbol.output), space))
     if early_return(shader.body):
         go = lowerer.flag("shader.go", returns_varying(shader.body), shader.body.span)
         lowerer.exits.append(ExitContext("function", shader, go))

@@ -50,6 +50,7 @@ from sim import Region, isa, run as sim_run
 
 from . import codegen, stages
 from .ir import Block, Const, Illuminate, sub_blocks, walk_ops
+from .environment import DEFAULT as DEFAULT_ENVIRONMENT
 from .pipeline import compile_file
 from .symbols import FUNCTION_GLOBALS
 
@@ -113,11 +114,12 @@ class Shader:
 
     # ------------------------------------------------------------ streams
     def streams(self, uniforms=None, ambient: bool = False, base: int = 0,
-                ps_addr: int | None = None, fixed_at: dict | None = None) -> list:
-        """The cached ``[(name, [Instruction])]`` for these uniform values.
+                ps_addr: int | None = None, fixed_at: dict | None = None, env=None) -> list:
+        """The cached ``[(name, [Instruction])]`` for these uniform values in
+        the frame ``env`` (pfman.environment; None: the default frame).
         ``base``, ``ps_addr`` and ``fixed_at`` place a light (pfman.codegen)."""
         values = codegen.uniform_values(self.compiled, uniforms)
-        key = _freeze(values)
+        key = (_freeze(values), env)
         if key != self._key:               # a uniform parameter changed: regenerate
             self._cache.clear()
             self._checked.clear()
@@ -131,7 +133,7 @@ class Shader:
                 gen = codegen.load_generator(self.compiled, base, ps_addr, l_addr, fixed_at,
                                              self.variant)
                 self._generators[where] = gen
-            self._cache[place] = gen(values, bool(ambient))
+            self._cache[place] = gen(values, bool(ambient), env)
             self.generations += 1
         return self._cache[place]
 
@@ -208,15 +210,19 @@ class Shader:
                 out[fname] = load_value(region, at, v.type)
         return out
 
-    def run(self, region, uniforms=None, lights=(), inputs=None, engine=None) -> RunResult:
+    def run(self, region, uniforms=None, lights=(), inputs=None, engine=None, env=None) -> RunResult:
         """Shade ``region`` (see module doc); a displacement, volume or imager
-        runs alone on it (pfman.stages, which also chains them with a surface)."""
+        runs alone on it (pfman.stages, which also chains them with a surface).
+        ``env``: the frame (pfman.environment: coordinate systems, options;
+        the region's texture memory is added to it)."""
         if engine is not None:
             with ff.engine(engine):
-                return self.run(region, uniforms, lights, inputs)
+                return self.run(region, uniforms, lights, inputs, env=env)
+        if env is not None or region.textures:      # the region's texture memory is known
+            env = (env or DEFAULT_ENVIRONMENT).with_textures(region.textures)
         if self.kind in stages.ALONE_KINDS and not lights:
             result = RunResult()
-            stages.run_alone(self, region, uniforms, inputs, result)
+            stages.run_alone(self, region, uniforms, inputs, result, env)
             return result
         if self.kind != "surface":
             raise TypeError(f"run() shades with a surface, or runs a displacement, volume or imager "
@@ -228,7 +234,7 @@ class Shader:
         result = RunResult()
         items = [part for name, part in self.ir.streams()]
         names = [name for name, part in self.ir.streams()]
-        plain = self.streams(uniforms, False)
+        plain = self.streams(uniforms, False, env=env)
         by_ambient = {False: plain}
         sel = self.fixed_address("L"), self.fixed_address("Cl")
         for k, (name, part) in enumerate(zip(names, items)):
@@ -241,8 +247,8 @@ class Shader:
                 if explicit and light.ambient:
                     continue
                 if light.ambient not in by_ambient:
-                    by_ambient[light.ambient] = self.streams(uniforms, light.ambient)
-                lstreams, extra = self._place_light(light, lu, hw, P, region)
+                    by_ambient[light.ambient] = self.streams(uniforms, light.ambient, env=env)
+                lstreams, extra = self._place_light(light, lu, hw, P, region, env)
                 cyc = sum(light.run_stream(part, region).total for _, part in lstreams)
                 comm = [isa.FloatUnary("neg", sel[0][0] + 4 * i, sel[0][0] + 4 * i, ff.FLOAT32)
                         for i in range(3)] if sel[0] is not None else []
@@ -254,7 +260,7 @@ class Shader:
         result.outputs = self.read_outputs(region)
         return result
 
-    def _place_light(self, light, uniforms, hw, P, region):
+    def _place_light(self, light, uniforms, hw, P, region, env=None):
         """The light's streams with its Ps, L and Cl in this surface's
         communication area (the surface's own P, L and Cl when it has them;
         else slots at the high-water mark) and its working area above."""
@@ -288,7 +294,8 @@ class Shader:
         if "P" not in mine:
             store_value(region, ps, codegen.ir.Type(codegen.FLOAT, (3,)), P)
         base = top - light.allocation.fixed_bytes
-        return light.streams(uniforms, False, base=base, ps_addr=ps, fixed_at=fixed_at), need
+        return light.streams(uniforms, False, base=base, ps_addr=ps, fixed_at=fixed_at,
+                             env=env), need
 
 
 # ---------------------------------------------------------------- host loads
@@ -389,13 +396,15 @@ def region_cost(compiled, uniforms=None, lights=STANDARD_LIGHTS, variant: str = 
     shader = compiled if isinstance(compiled, Shader) else Shader(compiled, variant)
     region = Region(width, height)
     inputs = sample_inputs(width, height) if inputs is None else inputs
+    env = DEFAULT_ENVIRONMENT.with_textures({})      # empty texture memory: lookups give their fill
     if shader.kind == "surface":
-        cycles = shader.run(region, uniforms, [_light(x) for x in lights], inputs).total
+        cycles = shader.run(region, uniforms, [_light(x) for x in lights], inputs, env=env).total
     elif shader.kind in stages.ALONE_KINDS:
-        cycles = shader.run(region, uniforms, (), stages.sample_inputs(shader, region, inputs)).total
+        cycles = shader.run(region, uniforms, (), stages.sample_inputs(shader, region, inputs),
+                            env=env).total
     else:
         P = inputs.get("P")
         shader.load_inputs(region, {"Ps": P} if shader.fixed_address("Ps") else {}, uniforms)
         store_value(region, shader.allocation.used_bytes, codegen.ir.Type(codegen.FLOAT, (3,)), P)
-        cycles = sum(sim_run(part, region).total for _, part in shader.streams(uniforms))
+        cycles = sum(sim_run(part, region).total for _, part in shader.streams(uniforms, env=env))
     return cycles, cycles_to_us(cycles, CLOCK_HZ)

@@ -35,7 +35,7 @@ Contract:
   are its standard parameters and varying parameters (name -> per lane
   numbers), ``outputs`` what it writes (P and N; Ci and Oi; Ci, Oi and alpha).
 * ``shade(region, surface, lights=(), inputs=None, displacement=None,
-  volume=None, engine=None)`` -> ``RunResult``: stages 1-3 on one region;
+  volume=None, engine=None, env=None)`` -> ``RunResult``: stages 1-3 on one region;
   ``surface``, ``displacement`` and ``volume`` are ``(Shader, uniforms)``
   (uniforms may be None); ``parts`` lists every stage's cycles (the
   displacement's and volume's prefixed), ``outputs`` are the final Ci and Oi
@@ -57,14 +57,14 @@ import fixedfloat as ff
 ALONE_KINDS = ("displacement", "volume", "imager")
 
 
-def run_alone(shader, region, uniforms, inputs, result):
+def run_alone(shader, region, uniforms, inputs, result, env=None):
     """One displacement, volume or imager shader on ``region`` into ``result``
-    (a ``pfman.runtime.RunResult``; module doc)."""
+    (a ``pfman.runtime.RunResult``; module doc) in the frame ``env``."""
     if shader.kind not in ALONE_KINDS:
         raise TypeError(f"run_alone runs displacement, volume and imager shaders; {shader.name} is "
                         f"a {shader.kind} (run a surface with Shader.run, a light with a surface)")
     shader.load_inputs(region, inputs, uniforms)
-    for name, part in shader.streams(uniforms):
+    for name, part in shader.streams(uniforms, env=env):
         result.parts.append((name, shader.run_stream(part, region).total))
     result.outputs = shader.read_outputs(region)
     return result
@@ -77,22 +77,24 @@ def _check_kind(item, kind: str):
     return shader, uniforms
 
 
-def shade(region, surface, lights=(), inputs=None, displacement=None, volume=None, engine=None):
-    """Displacement, surface (with its lights) and volume on one region (module doc)."""
+def shade(region, surface, lights=(), inputs=None, displacement=None, volume=None, engine=None,
+          env=None):
+    """Displacement, surface (with its lights) and volume on one region (module
+    doc), in the frame ``env`` (pfman.environment)."""
     if engine is not None:
         with ff.engine(engine):
-            return shade(region, surface, lights, inputs, displacement, volume)
+            return shade(region, surface, lights, inputs, displacement, volume, env=env)
     inputs = dict(inputs or {})
     parts, outputs = [], {}
     if displacement is not None:
         shader, uniforms = _check_kind(displacement, "displacement")
-        moved = shader.run(region, uniforms, (), _inputs_for(shader, inputs))
+        moved = shader.run(region, uniforms, (), _inputs_for(shader, inputs), env=env)
         parts += [(f"displacement {shader.name}: {n}", c) for n, c in moved.parts]
         for name in ("P", "N"):
             if name in moved.outputs:
                 inputs[name] = outputs[name] = moved.outputs[name]
     shader, uniforms = _check_kind(surface, "surface")
-    result = shader.run(region, uniforms, lights, _inputs_for(shader, inputs, keep=("P",)))
+    result = shader.run(region, uniforms, lights, _inputs_for(shader, inputs, keep=("P",)), env=env)
     parts += result.parts
     outputs.update({k: result.outputs[k] for k in ("Ci", "Oi") if k in result.outputs})
     if volume is not None:
@@ -100,7 +102,7 @@ def shade(region, surface, lights=(), inputs=None, displacement=None, volume=Non
         vin = dict(inputs)
         for name in ("Ci", "Oi"):
             vin[name] = outputs.get(name, np.zeros((region.lanes, 3)))
-        seen = vshader.run(region, vuniforms, (), _inputs_for(vshader, vin))
+        seen = vshader.run(region, vuniforms, (), _inputs_for(vshader, vin), env=env)
         parts += [(f"volume {vshader.name}: {n}", c) for n, c in seen.parts]
         outputs.update({k: seen.outputs[k] for k in ("Ci", "Oi") if k in seen.outputs})
     result.parts, result.outputs = parts, outputs

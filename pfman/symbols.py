@@ -202,6 +202,7 @@ class BodyContext:
     calls: list = field(default_factory=list)
     uses_illuminance: bool = False
     saw_return_value: bool = False
+    uniform_target: bool = False          # checking a value stored into a declared-uniform variable
 
 
 def describe_varying_symbol(symbol: Symbol, span: Span) -> tuple:

@@ -15,6 +15,8 @@ by name), ``sim.externals`` (Python callables linked by name).
 
 from . import externals, isa
 from .execute import LoopLimitError, StreamResult, check, register, run
+from . import maps, neighbours  # noqa: F401,E402 (register their executors)
+from .maps import EnvironmentMap, ShadowMap
 from .mathcalls import MathFunctionError
 from .externals import ExternalNameError
 from .isa import (BoolLogic, CompareTo, ConeTest, EnableAnd, LightModel, VectorCall)
@@ -35,4 +37,5 @@ __all__ = [
     "WhileAny", "BoolLogic", "CompareTo", "ConeTest", "EnableAnd", "LightModel", "VectorCall",
     "FixedMathCall", "IndexedLoad", "IndexedStore",
     "EnableStackError", "HostNameError", "MemoryRangeError", "Region", "TextureNameError",
+    "EnvironmentMap", "ShadowMap", "maps", "neighbours",
 ]

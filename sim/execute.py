@@ -627,3 +627,35 @@ def _fixed_math_call(ins: FixedMathCall, region: Region) -> None:
     if out.fmt != ins.out_fmt:
         out = ff.cast(out, ins.out_fmt, rounding="down", overflow="wrap")
     region.store(ins.dst, out)
+
+
+# ------------------------------------------------------------------ uniform tables, random numbers
+
+def _host_bytes(value, fmt) -> list:
+    """The bytes the host sends for one table entry component (as a Broadcast)."""
+    return _broadcast_bytes(Broadcast(0, fmt, value, overflow="saturate"), None)
+
+
+@register(isa.TableLookup)
+def _table_lookup(ins: isa.TableLookup, region: Region) -> None:
+    flags = _index_flags(ins, region)                   # one compare per entry
+    size = ins.fmt.nbytes
+    out = [alu.const(0, region.lanes) for _ in range(size * ins.components)]
+    for flag, entry in zip(flags, ins.values):
+        sent = [b for v in entry for b in _host_bytes(v, ins.fmt)]
+        planes = [alu.const(b, region.lanes) for b in sent]
+        out = alu.select_word(flag, planes, out)
+    region.write_planes(ins.dst, out)
+
+
+@register(isa.PixelRandom)
+def _pixel_random(ins: isa.PixelRandom, region: Region) -> None:
+    from mathlib.cellnoise import cell_bytes
+    x, y = region.pixel_xy()
+    u8 = FixedFormat(8, 0, False)
+    lattice = [Fixed.from_raw(alu.store((v & 0xFF).astype(np.uint8)).astype(np.int64), u8)
+               for v in (x, y)]
+    lattice.append(Fixed.from_raw(np.full(region.lanes, ins.seed, dtype=np.int64), u8))
+    with ff.rounding(FLOAT_ROUNDING):
+        value = Float.from_fixed(cell_bytes(lattice), ff.FLOAT32)
+    region.store_float(ins.dst, value)

@@ -106,6 +106,27 @@ bytes of an unsigned ``FixedFormat(fmt.width, 0, False)``).
                        codegen wraps it in ``EnablePush`` / ``EnablePop``.
 =====================  =====================================================
 
+Neighbours, tables, random numbers and maps (pfman's RenderMan built-ins)
+------------------------------------------------------------------------
+=======================  ===================================================
+``NeighbourDifference``  ``dst = f(neighbour) - f(self)`` along the region's x
+                         or y axis: the forward difference, the backward one
+                         in the last column / row (``sim.neighbours`` states
+                         the model and its cost).
+``TableLookup``          ``dst = table[index]`` with a varying integer index
+                         and a uniform table the host holds: per entry one
+                         compare of the index with k and, per byte, one
+                         ``const`` (the host sends it) and one ``select``.
+``PixelRandom``          ``dst = a pseudo-random binary32 in [0, 1)``, from the
+                         PE's position in the region and ``seed``
+                         (mathlib.cellnoise's hash; two ``store``s bring in the
+                         position bytes).
+``ShadowLookup``         the fraction of ``samples`` shadow-map taps that see
+                         the point ``P`` behind the map's depth (``sim.maps``).
+``EnvironmentLookup``    an environment map's texel in the direction ``R``
+                         (``sim.maps``).
+=======================  ===================================================
+
 Adding an instruction: subclass ``Instruction`` with a frozen dataclass whose
 ``touches()`` lists its memory ranges and register its executor with
 ``sim.execute.register(cls)``.  Nothing else in ``sim`` needs to change.
@@ -885,3 +906,142 @@ class FixedMathCall(Instruction):
 
     def touches(self):
         return [(a, f.nbytes) for a, f in self.args] + [(self.dst, self.out_fmt.nbytes)]
+
+
+# ------------------------------------------------------------------ neighbours, tables, random, maps
+
+NEIGHBOUR_AXES = ("x", "y")
+
+
+@dataclass(frozen=True)
+class NeighbourDifference(Instruction):
+    """``dst = f(x+1) - f(x)`` (axis "x"; "y": the sample below), the
+    backward difference ``f(x) - f(x-1)`` in the region's last column (row);
+    ``fmt`` is the values' Float format (sim.neighbours)."""
+
+    dst: int
+    src: int
+    axis: str
+    fmt: FloatFormat = None
+
+    def __post_init__(self):
+        _addr("dst", self.dst)
+        _addr("src", self.src)
+        if self.axis not in NEIGHBOUR_AXES:
+            raise ValueError(f"axis must be one of {NEIGHBOUR_AXES}, got {self.axis!r}")
+        if self.fmt is None:
+            object.__setattr__(self, "fmt", FLOAT32)
+        _ffmt("fmt", self.fmt)
+
+    def touches(self):
+        return [(self.src, self.fmt.nbytes), (self.dst, self.fmt.nbytes)]
+
+
+@dataclass(frozen=True)
+class TableLookup(Instruction):
+    """``dst = values[index]`` per lane: ``values`` is a tuple of host entries,
+    each a tuple of ``components`` numbers of ``fmt`` (converted on the host,
+    like a Broadcast); the index is a Fixed integer (``index_fmt``, exp 0) at
+    ``index``; a lane whose index is outside the table gets zero bytes."""
+
+    dst: int
+    index: int
+    index_fmt: FixedFormat
+    values: tuple
+    fmt: Any
+    components: int = 1
+
+    def __post_init__(self):
+        _addr("dst", self.dst)
+        _addr("index", self.index)
+        _fmt("index_fmt", self.index_fmt)
+        if self.index_fmt.exp != 0:
+            raise ValueError(f"index_fmt must be an integer format (exp 0), got {self.index_fmt}")
+        _operand_fmt("fmt", self.fmt)
+        if not isinstance(self.values, tuple) or not self.values or any(
+                not isinstance(v, tuple) or len(v) != self.components for v in self.values):
+            raise ValueError(f"values must be a non-empty tuple of {self.components}-tuples")
+
+    @property
+    def count(self) -> int:
+        """Entries in the table."""
+        return len(self.values)
+
+    def touches(self):
+        return [(self.index, self.index_fmt.nbytes),
+                (self.dst, self.fmt.nbytes * self.components)]
+
+
+@dataclass(frozen=True)
+class PixelRandom(Instruction):
+    """``dst = random number in [0, 1)`` (binary32) of the PE's position and
+    ``seed`` (0..255; one per random() call in the stream)."""
+
+    dst: int
+    seed: int
+
+    def __post_init__(self):
+        _addr("dst", self.dst)
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or not 0 <= self.seed < 256:
+            raise ValueError(f"seed must be an integer 0..255, got {self.seed!r}")
+
+    def touches(self):
+        return [(self.dst, 4)]
+
+
+@dataclass(frozen=True)
+class ShadowLookup(Instruction):
+    """``dst = the fraction of taps in shadow`` (binary32, 0 lit .. 1 dark):
+    the point at ``P`` (3 component addresses, binary32) goes through the
+    shadow map's matrix to its map coordinates and depth; each of ``samples``
+    taps (a square pattern ``blur`` wide, in map units) reads the map's depth
+    and counts when the point is more than ``bias`` behind it (sim.maps)."""
+
+    dst: int
+    P: tuple
+    texture: str
+    samples: int = 1
+    blur: float = 0.0
+    bias: float = 0.0
+
+    def __post_init__(self):
+        _addr("dst", self.dst)
+        _components("P", self.P)
+        if len(self.P) != 3:
+            raise ValueError("ShadowLookup takes 3 component addresses for P")
+        if isinstance(self.samples, bool) or not isinstance(self.samples, int) or self.samples < 1:
+            raise ValueError(f"samples must be a positive integer, got {self.samples!r}")
+
+    def touches(self):
+        return [(a, 4) for a in self.P] + [(self.dst, 4)]
+
+
+@dataclass(frozen=True)
+class EnvironmentLookup(Instruction):
+    """``dst.. = the environment map's texel in direction R`` (binary32: the
+    ``channels`` channels from ``channel`` on, at dst, dst+4, ...; ``fill``
+    for a channel the map does not have), averaged over ``samples`` taps
+    ``blur`` wide (sim.maps)."""
+
+    dst: int
+    R: tuple
+    texture: str
+    channel: int = 0
+    channels: int = 3
+    samples: int = 1
+    blur: float = 0.0
+    fill: float = 0.0
+
+    def __post_init__(self):
+        _addr("dst", self.dst)
+        _components("R", self.R)
+        if len(self.R) != 3:
+            raise ValueError("EnvironmentLookup takes 3 component addresses for R")
+        for n in ("channel", "channels", "samples"):
+            v = getattr(self, n)
+            if isinstance(v, bool) or not isinstance(v, int) or v < (0 if n == "channel" else 1):
+                raise ValueError(f"{n} must be a {'non-negative' if n == 'channel' else 'positive'} "
+                                 f"integer, got {v!r}")
+
+    def touches(self):
+        return [(a, 4) for a in self.R] + [(self.dst, 4 * self.channels)]

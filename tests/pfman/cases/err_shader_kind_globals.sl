@@ -1,8 +1,9 @@
-// Each shader type has RenderMan's standard parameters and no others.
+// Each shader type has RenderMan's standard parameters and no others (the
+// ones a body uses that its kind lacks are one error, the rest in notes).
 displacement d()
 {
     P += Cs * 0.1;              // error: 'Cs' is not available in displacement shaders (it is a standard parameter of surface shaders)
-    Ci = 0;                     // error: 'Ci' is not available in displacement shaders
+    Ci = 0;                     // note: 'Ci' is not available either
     N = N + diffuse(N);                 // error: 'diffuse' sums over the lights and is only available in surface shaders
 }
 surface s1()
