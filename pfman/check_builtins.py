@@ -97,8 +97,9 @@ class BuiltinRules:
         return self.check_user_call(expr, signature, ctx)
 
     def rule_prelude(self, expr, builtin, ctx, expected) -> Type:
-        args = list(getattr(expr, "rsl_args", expr.args))
-        expr.rsl_args = args
+        if not hasattr(expr, "rsl_args"):
+            expr.rsl_args = list(expr.args)          # as written (expr.args is rewritten)
+        args = list(expr.rsl_args)
         types = [self.check_expr(a, ctx, None) for a in args]
         if any(is_error(t) for t in types):
             return ERROR_T
@@ -145,14 +146,16 @@ class BuiltinRules:
 
     # ------------------------------------------------------------------ splines
     def rule_spline(self, expr, builtin, ctx, expected) -> Type:
-        args = list(getattr(expr, "rsl_args", expr.args))
-        expr.rsl_args = args
+        if not hasattr(expr, "rsl_args"):
+            expr.rsl_args = list(expr.args)          # as written (expr.args is rewritten)
+        args = list(expr.rsl_args)
         basis = "catmull-rom"
         if args and isinstance(args[0], ast.StringLit):
-            basis = args.pop(0).value
+            named = args.pop(0)
+            basis = named.value
             if basis not in prelude.SPLINE_BASES:
                 self.sink.error(f"unknown spline basis '{basis}'; pfman knows "
-                                f"{', '.join(sorted(prelude.SPLINE_BASES))}", expr.args[0].span)
+                                f"{', '.join(sorted(prelude.SPLINE_BASES))}", named.span)
                 return ERROR_T
         elif args and self.check_expr(args[0], ctx, None).is_string:
             self.sink.error("spline needs its basis as a string constant such as \"bspline\"",
@@ -202,8 +205,9 @@ class BuiltinRules:
         return self.call_prelude(expr, "spline", f"{basis}:{count}:{kind}:{detail}", [x, packed], ctx)
 
     def rule_filterstep(self, expr, builtin, ctx, expected) -> Type:
-        args = list(getattr(expr, "rsl_args", expr.args))
-        expr.rsl_args = args
+        if not hasattr(expr, "rsl_args"):
+            expr.rsl_args = list(expr.args)          # as written (expr.args is rewritten)
+        args = list(expr.rsl_args)
         positional, options = self.split_options(args, ("width", "filter"), "filterstep", ctx)
         if positional is None:
             return ERROR_T

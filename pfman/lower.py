@@ -333,15 +333,18 @@ class _Lowerer(BuiltinLowering):
     def expr_ArrayLit(self, e):
         t = ir_type(e)
         parts = [self.expr(x) for x in e.elements]
-        if all(isinstance(p, Const) for p in parts):
+        if all(isinstance(p, Const) for p in parts):     # one flat tuple of every number
             row = count_of(t.element())
-            return Const(tuple(p.value if row == 1 or isinstance(p.value, tuple)
-                               else (p.value,) * row for p in parts), t)
+            flat = []
+            for p in parts:
+                v = p.value
+                flat.extend(_flatten(v) if isinstance(v, tuple) else [v] * row)
+            return Const(tuple(flat), t)
         return self.build(parts, t, e.uniform, e.span)
 
     def build(self, parts, t, uniform, span):
         """An array value from element operands (successive inserts into 0)."""
-        zero = Const(tuple(Fraction(0) for _ in range(t.shape[0])), t)
+        zero = Const(tuple(Fraction(0) for _ in range(count_of(t))), t)
         current = zero if uniform else self.on_array(zero, span)
         element = t.element()
         for i, part in enumerate(parts):
@@ -783,6 +786,13 @@ class _Lowerer(BuiltinLowering):
             return self.sub_block(stmt)
         finally:
             self.light_depth -= 1
+
+
+def _flatten(value) -> list:
+    out = []
+    for v in value:
+        out.extend(_flatten(v) if isinstance(v, tuple) else [v])
+    return out
 
 
 def count_of(t: Type) -> int:

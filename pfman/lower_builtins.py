@@ -204,8 +204,11 @@ class BuiltinLowering:
         # every operand is in args (SSA renames args only); attrs say which is which
         layout = {"coords": len(coords), "channel": lookup.channel is not None,
                   "options": tuple(lookup.options)}
+        extra = {}
+        if lookup.function == "texture" and "blur" in lookup.options:
+            extra["scratch_as"] = "texture_blur"           # the taps' working bytes
         return self.emit("call", self.ir_type(e), False, args, e.span, callee=lookup.function,
-                         callee_kind="builtin", lookup=layout)
+                         callee_kind="builtin", lookup=layout, **extra)
 
 
 __all__ = ["BuiltinLowering", "LOWERED", "NOISE_OFFSETS", "FLOAT"]

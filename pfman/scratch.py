@@ -2,7 +2,8 @@
 
 Contract: ``call_scratch_bytes(callee) -> int`` (an estimate, see the table)
 and ``op_scratch_bytes(op) -> int`` for an IR op (0 unless it is a varying
-call of a mathlib function, builtin or light model).  ``pfman.liveness``
+call of a mathlib function, builtin or light model; ``attrs["scratch_as"]``,
+when present, names the table entry instead of the callee).  ``pfman.liveness``
 records the need at the call's point; ``pfman.allocate`` reserves it there.
 """
 from __future__ import annotations
@@ -29,9 +30,16 @@ _SCRATCH_FLOATS = {
     "normalize": 3, "length": 3, "distance": 4, "faceforward": 1, "reflect": 1,
     "smoothstep": 2, "mix": 1, "step": 0, "clamp": 0, "min": 0, "max": 0, "abs": 0,
     "sign": 0, "floor": 1, "ceil": 1, "mod": 1, "radians": 0, "degrees": 0,
-    "transform": 3, "vtransform": 3, "ntransform": 3, "texture": 0,
+    "transform": 5, "vtransform": 5, "ntransform": 5, "texture": 0,
     "xcomp": 0, "ycomp": 0, "zcomp": 0, "comp": 0,
     "ambient": 0, "diffuse": 4, "specular": 7, "phong": 8,
+    # pfman.codegen_maps / sim.maps: a transform's three sums, a product and w
+    # (above); a blurred texture's shifted s and t, the sum and a tap; an
+    # environment lookup's direction (3), atan2's (4) and the tap sum's... (8);
+    # a shadow lookup's x, y, z, w, s, t, depth, the count and a tap (9);
+    # random numbers and derivatives write their results only
+    "texture_blur": 4, "environment": 8, "shadow": 9, "random": 0, "Du": 0, "Dv": 0,
+    "cellnoise": 6,
 }
 _FLOAT_BYTES = 4
 
@@ -47,4 +55,4 @@ def op_scratch_bytes(op) -> int:
     """Scratch bytes for a `call` op (0 for uniform calls, externals and other ops)."""
     if op.opcode != "call" or op.uniform or op.attrs.get("callee_kind") == "extern":
         return 0
-    return call_scratch_bytes(op.attrs.get("callee", ""))
+    return call_scratch_bytes(op.attrs.get("scratch_as", op.attrs.get("callee", "")))

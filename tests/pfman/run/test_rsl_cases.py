@@ -13,6 +13,8 @@ Each case file says in comments what to run:
     // tolerance: ATOL RTOL          |got - want| <= ATOL + RTOL |want| (default 2e-6 2e-6)
     // textures: NAME=MAKER ...      texture memory: rsl_oracles.MAKER() -> image
     // region: W H                   the region size (default 8 4)
+    // frame: NAME                   the frame: rsl_oracles.FRAMES[NAME] (coordinate
+                                     systems and options, pfman.environment)
 
 The scene ``g`` is shader_scene.surface_inputs(W, H) plus, for a volume,
 Ci and Oi from a seeded generator and, for an imager, the raster P and alpha
@@ -36,6 +38,7 @@ import shader_scene as S  # noqa: E402
 
 import pfman  # noqa: E402
 from pfman import stages  # noqa: E402
+from pfman.environment import Environment  # noqa: E402
 from pfman.runtime import Shader  # noqa: E402
 from sim import Region  # noqa: E402
 
@@ -60,9 +63,10 @@ def _settings(words) -> dict:
 
 def read_case(path: Path) -> dict:
     spec = {"lights": [], "compare": None, "tolerance": (2e-6, 2e-6), "textures": {},
-            "region": (8, 4)}
+            "region": (8, 4), "frame": None}
     for line in path.read_text().splitlines():
-        m = re.match(r"\s*//\s*(run|lights|oracle|compare|tolerance|textures|region):\s*(.*)$", line)
+        m = re.match(r"\s*//\s*(run|lights|oracle|compare|tolerance|textures|region|frame):\s*(.*)$",
+                     line)
         if not m:
             continue
         key, rest = m.group(1), m.group(2).strip()
@@ -84,6 +88,8 @@ def read_case(path: Path) -> dict:
                                 (w.split("=") for w in rest.split())}
         elif key == "region":
             spec["region"] = tuple(int(x) for x in rest.split())
+        elif key == "frame":
+            spec["frame"] = rest
     return spec
 
 
@@ -100,6 +106,7 @@ def _light(path: Path, where: str):
 
 def scene(kind: str, w: int, h: int) -> dict:
     g = S.surface_inputs(w, h)
+    g["width"], g["height"] = w, h
     region = Region(w, h)
     rng = np.random.default_rng(17)
     if kind in ("volume", "imager"):
@@ -122,7 +129,8 @@ def run_case(path: Path, engine: str):
     if shader.kind == "surface" and "P" not in inputs:
         inputs["P"] = g["P"]
     lights = [(_light(path, where), u) for where, u in spec["lights"]]
-    result = shader.run(region, spec["uniforms"], lights, inputs, engine=engine)
+    env = Environment.make(**O.FRAMES[spec["frame"]]) if spec["frame"] else None
+    result = shader.run(region, spec["uniforms"], lights, inputs, engine=engine, env=env)
     return spec, g, result
 
 
@@ -133,9 +141,7 @@ def test_case_matches_its_oracle_on_both_engines(path):
     assert fast.parts == micro.parts
     for name, value in fast.outputs.items():
         assert np.array_equal(value, micro.outputs[name]), f"{name}: the engines differ"
-    want = getattr(O, spec["oracle"])(spec["uniforms"], g,
-                                      **({"lights": _oracle_lights(spec, g)} if spec["lights"] else {}),
-                                      **({"textures": spec["textures"]} if spec["textures"] else {}))
+    want = getattr(O, spec["oracle"])(spec["uniforms"], g, **oracle_extras(spec, g))
     names = spec["compare"] or sorted(want)
     atol, rtol = spec["tolerance"]
     for name in names:
@@ -147,6 +153,17 @@ def test_case_matches_its_oracle_on_both_engines(path):
         assert k.size == 0, (f"{name}: {k.size} lanes differ, e.g. lane {k[0]}: got {got[k[0]]}, "
                              f"want {expected[k[0]]}")
     assert fast.total > 0
+
+
+def oracle_extras(spec, g) -> dict:
+    out = {}
+    if spec["lights"]:
+        out["lights"] = _oracle_lights(spec, g)
+    if spec["textures"]:
+        out["textures"] = spec["textures"]
+    if spec["frame"]:
+        out["frame"] = O.FRAMES[spec["frame"]]
+    return out
 
 
 def _oracle_lights(spec, g):
