@@ -405,6 +405,16 @@ def map_channels(ctx, name):
     return None if info is None else int(info)
 
 
+def _filled_if_absent(E, ctx, name: str, dst: tuple, fill) -> bool:
+    """A map that is not in texture memory: every component is ``fill`` (True)."""
+    from sim import isa
+    if map_present(ctx, name):
+        return False
+    for a in dst:
+        E(isa.Broadcast(a, isa.FLOAT32, float(fill)))
+    return True
+
+
 def emit_texture(E, ctx, name, dst: tuple, s: int, t: int, channel: int, fill: float,
                  blur: float, scratch) -> None:
     """texture(name[channel], s, t, "blur", b, "fill", f): one TextureLookup
@@ -415,9 +425,7 @@ def emit_texture(E, ctx, name, dst: tuple, s: int, t: int, channel: int, fill: f
     from sim import isa
     f32 = isa.FLOAT32
     name = str(name)
-    if not map_present(ctx, name):
-        for a in dst:
-            E(isa.Broadcast(a, f32, float(fill)))
+    if _filled_if_absent(E, ctx, name, dst, fill):
         return
     have = map_channels(ctx, name)
     for k, a in enumerate(dst):
@@ -449,11 +457,8 @@ def emit_map(E, ctx, function: str, name, dst: tuple, point: tuple, channel: int
     ShadowLookup); a map that is not in texture memory gives ``fill`` (0: a
     missing shadow map shadows nothing)."""
     from sim import isa
-    f32 = isa.FLOAT32
     name = str(name)
-    if not map_present(ctx, name):
-        for a in dst:
-            E(isa.Broadcast(a, f32, float(fill)))
+    if _filled_if_absent(E, ctx, name, dst, fill):
         return
     samples = max(1, int(round(float(samples))))
     if function == "shadow":

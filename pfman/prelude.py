@@ -25,6 +25,18 @@ from fractions import Fraction
 PREFIX = "__pf_"
 
 # ---------------------------------------------------------------- plain functions
+#: The shared body of both fresnel forms (see _FIXED's comment).
+_FRESNEL = """    vector In = normalize(I);
+    normal Nn = normalize(N);
+    float cosi = -(In . Nn);
+    float sint2 = eta * eta * (1 - cosi * cosi);
+    float cost = sqrt(max(1 - sint2, 0));
+    float rs = (eta * cosi - cost) / (eta * cosi + cost);
+    float rp = (cosi - eta * cost) / (cosi + eta * cost);
+    Kr = sint2 > 1 ? 1 : 0.5 * (rs * rs + rp * rp);
+    Kt = 1 - Kr;
+"""
+
 _FIXED = {
     # RI 3.2 15.1: inversesqrt(x) = 1/sqrt(x)
     "inversesqrt": "float {f}(float x) {{ return 1 / sqrt(x); }}",
@@ -59,29 +71,11 @@ _FIXED = {
     # Kr = (r_s^2 + r_p^2)/2, Kt = 1 - Kr; total reflection: Kr = 1, Kt = 0.
     "fresnel_2": """void {f}(float I[3]; float N[3]; float eta; output float Kr; output float Kt)
 {{
-    vector In = normalize(I);
-    normal Nn = normalize(N);
-    float cosi = -(In . Nn);
-    float sint2 = eta * eta * (1 - cosi * cosi);
-    float cost = sqrt(max(1 - sint2, 0));
-    float rs = (eta * cosi - cost) / (eta * cosi + cost);
-    float rp = (cosi - eta * cost) / (cosi + eta * cost);
-    Kr = sint2 > 1 ? 1 : 0.5 * (rs * rs + rp * rp);
-    Kt = 1 - Kr;
-}}""",
+""" + _FRESNEL + "}}",
     "fresnel_4": """void {f}(float I[3]; float N[3]; float eta; output float Kr; output float Kt;
                output vector R; output vector T)
 {{
-    vector In = normalize(I);
-    normal Nn = normalize(N);
-    float cosi = -(In . Nn);
-    float sint2 = eta * eta * (1 - cosi * cosi);
-    float cost = sqrt(max(1 - sint2, 0));
-    float rs = (eta * cosi - cost) / (eta * cosi + cost);
-    float rp = (cosi - eta * cost) / (cosi + eta * cost);
-    Kr = sint2 > 1 ? 1 : 0.5 * (rs * rs + rp * rp);
-    Kt = 1 - Kr;
-    R = reflect(In, Nn);
+""" + _FRESNEL + """    R = reflect(In, Nn);
     T = sint2 > 1 ? vector(0, 0, 0) : eta * In + (eta * cosi - cost) * Nn;
 }}""",
     # RI 15.3: depth(p) = the camera-space z of p, 0 at the near and 1 at the

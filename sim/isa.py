@@ -989,6 +989,20 @@ class PixelRandom(Instruction):
         return [(self.dst, 4)]
 
 
+def _map_checks(ins, point: str, counts: tuple = ()) -> None:
+    """The operand checks of a map lookup: dst, 3 component addresses, and
+    positive integers (samples; channels) -- channel may be 0."""
+    _addr("dst", ins.dst)
+    _components(point, getattr(ins, point))
+    if len(getattr(ins, point)) != 3:
+        raise ValueError(f"{type(ins).__name__} takes 3 component addresses for {point}")
+    for n in counts + ("samples",):
+        v = getattr(ins, n)
+        if isinstance(v, bool) or not isinstance(v, int) or v < (0 if n == "channel" else 1):
+            raise ValueError(f"{n} must be a {'non-negative' if n == 'channel' else 'positive'} "
+                             f"integer, got {v!r}")
+
+
 @dataclass(frozen=True)
 class ShadowLookup(Instruction):
     """``dst = the fraction of taps in shadow`` (binary32, 0 lit .. 1 dark):
@@ -1005,12 +1019,7 @@ class ShadowLookup(Instruction):
     bias: float = 0.0
 
     def __post_init__(self):
-        _addr("dst", self.dst)
-        _components("P", self.P)
-        if len(self.P) != 3:
-            raise ValueError("ShadowLookup takes 3 component addresses for P")
-        if isinstance(self.samples, bool) or not isinstance(self.samples, int) or self.samples < 1:
-            raise ValueError(f"samples must be a positive integer, got {self.samples!r}")
+        _map_checks(self, "P")
 
     def touches(self):
         return [(a, 4) for a in self.P] + [(self.dst, 4)]
@@ -1033,15 +1042,7 @@ class EnvironmentLookup(Instruction):
     fill: float = 0.0
 
     def __post_init__(self):
-        _addr("dst", self.dst)
-        _components("R", self.R)
-        if len(self.R) != 3:
-            raise ValueError("EnvironmentLookup takes 3 component addresses for R")
-        for n in ("channel", "channels", "samples"):
-            v = getattr(self, n)
-            if isinstance(v, bool) or not isinstance(v, int) or v < (0 if n == "channel" else 1):
-                raise ValueError(f"{n} must be a {'non-negative' if n == 'channel' else 'positive'} "
-                                 f"integer, got {v!r}")
+        _map_checks(self, "R", ("channel", "channels"))
 
     def touches(self):
         return [(a, 4) for a in self.R] + [(self.dst, 4 * self.channels)]

@@ -68,14 +68,15 @@ def test_table_lookup_reads_host_entries_by_a_varying_index():
     assert out["fast"][1] == 3 * c.cycles + 12 * C["const"] + 3 * 12 * (C["const"] + C["select"])
 
 
-def _round(v, c, k):
-    w = (v * (2 * v + 1) + c) & 0xFF
-    return w ^ (w >> k)
-
-
-def _byte(lattice, constants):
-    h = sum(_round(v, c, 4) for v, c in zip(lattice, constants)) & 0xFF
-    return _round(_round(h, 0x95, 4), 0x1F, 3)
+def _cell_value():
+    """tests/mathlib/test_cellnoise.py's reference of the cell hash."""
+    import importlib.util
+    from pathlib import Path
+    path = Path(__file__).resolve().parents[1] / "mathlib" / "test_cellnoise.py"
+    spec = importlib.util.spec_from_file_location("_cellnoise_reference", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.cell_value
 
 
 def test_pixel_random_is_the_cell_hash_of_the_pe_position_and_seed():
@@ -86,8 +87,8 @@ def test_pixel_random_is_the_cell_hash_of_the_pe_position_and_seed():
         out[engine] = (_read(region, 0), res.total)
     assert np.array_equal(out["fast"][0], out["microcode"][0]) and out["fast"][1] == out["microcode"][1]
     x, y = np.arange(W * H) % W, np.arange(W * H) // W
-    want = [(256 * _byte((a, b, 42), (0x3B, 0xA5, 0x6D)) + _byte((a, b, 42), (0xC7, 0x53, 0x29)))
-            / 65536 for a, b in zip(x, y)]
+    cell_value = _cell_value()
+    want = [cell_value((a, b, 42)) for a, b in zip(x, y)]
     assert np.array_equal(out["fast"][0], np.array(want))
     assert len(set(want)) == W * H                # a different number at every pixel here
 

@@ -259,30 +259,19 @@ def surface_components(params, g):
 
 
 # ------------------------------------------------------------------ cellnoise, random
-# mathlib.cellnoise's documented hash, re-written on Python integers:
-# R_{c,k}(v) = w ^ (w >> k), w = (v (2v + 1) + c) mod 256 (mathlib.noise),
-# a byte = R_{0x1F,3}(R_{0x95,4}(sum_a R_{C_a,4}(v_a) mod 256)), the value
-# (256 high + low) / 65536 with C = (0x3B, 0xA5, 0x6D) (high), (0xC7, 0x53, 0x29) (low).
-def _round(v, c, k):
-    w = (v * (2 * v + 1) + c) & 0xFF
-    return w ^ (w >> k)
-
-
-def _cell_byte(lattice, constants):
-    h = sum(_round(v, c, 4) for v, c in zip(lattice, constants)) & 0xFF
-    return _round(_round(h, 0x95, 4), 0x1F, 3)
-
-
-def cell_value(lattice):
-    return (256 * _cell_byte(lattice, (0x3B, 0xA5, 0x6D)) + _cell_byte(lattice, (0xC7, 0x53, 0x29))) / 65536
+def _cellnoise_reference():
+    """tests/mathlib/test_cellnoise.py: mathlib.cellnoise's documented hash on Python integers."""
+    import importlib.util
+    from pathlib import Path
+    path = Path(__file__).resolve().parents[2] / "mathlib" / "test_cellnoise.py"
+    spec = importlib.util.spec_from_file_location("_cellnoise_reference", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def cellnoise(*coords):
-    """Per lane: the cell (floor, mod 256) of each coordinate, hashed.
-    Coordinates are first rounded to binary32 as the PE has them."""
-    coords = [np.asarray(c, dtype=np.float32).astype(np.float64) for c in coords]
-    lattice = [np.floor(c).astype(np.int64) & 0xFF for c in coords]
-    return np.array([cell_value([int(v[i]) for v in lattice]) for i in range(len(lattice[0]))])
+    return _cellnoise_reference().reference_cellnoise(*coords)
 
 
 def surface_cellnoise(params, g):
@@ -294,6 +283,7 @@ def surface_cellnoise(params, g):
     Pf = P.astype(f)
     offsets = (0.0, 77.51, 153.13)                      # pfman.lower_builtins.NOISE_OFFSETS
     x, y = np.arange(len(s)) % g["width"], np.arange(len(s)) // g["width"]
+    cell_value = _cellnoise_reference().cell_value
     rand = [np.array([cell_value([int(a) & 0xFF, int(b) & 0xFF, seed])
                       for a, b in zip(x, y)]) for seed in ((0 + 1998) & 0xFF, (1 + 1998) & 0xFF)]
     cc = np.stack([cellnoise(sf * f(3) + f(o), tf * f(2) + f(o)) for o in offsets], -1)
