@@ -150,6 +150,11 @@ _TABLE = [
       for name in ("option", "attribute", "rendererinfo")),
     _b("textureinfo", (("string", "string", "var"), "float"), special="query"),
     _b("arraylength", (("any",), "float"), special="arraylength"),
+    # RenderMan's resizable arrays, sized at compile time (pfman.check_builtins)
+    _b("push", (("var", "any"), "void"), special="resizable"),
+    _b("pop", (("var",), "float"), special="resizable"),
+    _b("resize", (("var", "float"), "void"), special="resizable"),
+    _b("reserve", (("var", "float"), "void"), special="resizable"),
     # shading models: each hides a loop over the lights (an implicit illuminance)
     _b("ambient", ((), "color"), always_varying=True, surface_only=True, implicit_globals=("Cl",)),
     _b("diffuse", (("triple",), "color"), always_varying=True, surface_only=True,
@@ -177,7 +182,7 @@ SHADOWABLE = frozenset({"inversesqrt", "round", "cellnoise", "random", "spline",
                         "setzcomp", "ptlined", "refract", "fresnel", "depth", "ctransform",
                         "determinant", "translate", "rotate", "scale", "concat", "format", "match",
                         "printf", "option", "attribute", "rendererinfo", "textureinfo", "arraylength",
-                        "environment", "shadow"})
+                        "environment", "shadow", "push", "pop", "resize", "reserve"})
 
 
 # ---------------------------------------------------------------------------

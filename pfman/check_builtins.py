@@ -21,7 +21,10 @@ needs:
 * ``Du``/``Dv``: uniform (0) for a uniform argument;
 * the strings (concat, format, match, printf): every argument uniform: the
   host computes them;
-* ``arraylength``: ``expr.constant`` = the array's size.
+* ``arraylength``: ``expr.constant`` = the array's size (a resizable array's
+  length at that point);
+* ``push``/``pop``/``resize``/``reserve`` of a resizable array (``float a[]``):
+  ``expr.target`` and ``expr.element_index`` (the element written or read).
 """
 from __future__ import annotations
 
@@ -427,9 +430,68 @@ class BuiltinRules:
             self.sink.error("arraylength takes one array", expr.span)
             return ERROR_T
         expr.callee = builtin
-        expr.constant = types[0].shape[0]
+        symbol = self.target_symbol(expr.args[0]) if isinstance(expr.args[0], ast.Name) else None
+        expr.constant = symbol.count if symbol is not None and symbol.resizable else types[0].shape[0]
         expr.uniform = True
         return FLOAT_T
+
+    def rule_resizable(self, expr, builtin, ctx, expected) -> Type:
+        """push, pop, resize, reserve on an array declared ``a[]``: the length
+        at each point must be known at compile time, so they may not run in a
+        loop, a conditional or a light loop; the array's size is the most it
+        holds (pfman.checker sizes it on a second pass)."""
+        name = builtin.name
+        wanted = 1 if name == "pop" else 2
+        if len(expr.args) != wanted:
+            self.sink.error(f"'{name}' takes {wanted} argument(s), got {len(expr.args)}", expr.span)
+            return ERROR_T
+        arg = expr.args[0]
+        symbol = self.lookup(arg.name, ctx) if isinstance(arg, ast.Name) else None
+        if symbol is None or not symbol.resizable:
+            self.check_expr(arg, ctx, None)
+            self.sink.error(f"'{name}' needs an array declared resizable, as float a[] = ... or "
+                            f"float a[]", arg.span)
+            return ERROR_T
+        target = self.written_argument(arg, name, ctx)
+        if is_error(target):
+            return ERROR_T
+        if ctx.loops or ctx.branches or ctx.control or ctx.inside:
+            self.sink.error(f"'{name}' inside a loop or a conditional: the length of '{symbol.name}' "
+                            f"would not be known at compile time (pfman sizes every array "
+                            f"statically)", expr.span)
+            return ERROR_T
+        expr.callee = builtin
+        expr.target = arg
+        element = target.element()
+        if name == "pop":
+            if symbol.count == 0:
+                self.sink.error(f"pop() of '{symbol.name}', which is empty here", expr.span)
+                symbol.max_count = max(symbol.max_count, 1)      # (no follow-on size error)
+                return ERROR_T
+            symbol.count -= 1
+            expr.element_index = symbol.count
+            self.set_uniformity(expr, [arg])
+            return element
+        value = expr.args[1]
+        t = self.check_expr(value, ctx, element if name == "push" else FLOAT_T)
+        if is_error(t):
+            return ERROR_T
+        if name == "push":
+            self.check_assignable(value, element, value.span, f"an element of '{symbol.name}'")
+            expr.element_index = symbol.count
+            symbol.count += 1
+            self.check_store_uniformity(symbol, value, arg.span, ctx)
+        else:
+            n = literal_value(value)
+            if n is None or n.denominator != 1 or n < 0:
+                self.sink.error(f"'{name}' needs a constant length (pfman sizes every array "
+                                f"statically)", value.span)
+                return ERROR_T
+            if name == "resize":
+                symbol.count = int(n)
+        symbol.max_count = max(symbol.max_count, symbol.count)
+        expr.uniform = True
+        return VOID_T
 
     def rule_random(self, expr, builtin, ctx, expected) -> Type:
         if expr.args:

@@ -150,18 +150,20 @@ class Checker(ExpressionChecker):
     def check_body(self, owner, kind: str | None) -> None:
         inferred: dict = {}
         varying_loops: set = set()
+        sizes: dict = {}
         for _iteration in range(64):
             trial = DiagnosticSink(max_errors=10 ** 6)
-            ctx = BodyContext(owner, kind, inferred, varying_loops)
+            ctx = BodyContext(owner, kind, inferred, varying_loops, array_sizes=sizes)
             saved, self.sink = self.sink, trial
             try:
                 self._check_owner(owner, ctx)
             finally:
                 self.sink = saved
-            if not ctx.new_varying and not ctx.new_varying_loops:
+            if not ctx.new_varying and not ctx.new_varying_loops and not ctx.new_sizes:
                 break
             inferred.update(ctx.new_varying)
             varying_loops |= ctx.new_varying_loops
+            sizes.update(ctx.new_sizes)
         for diagnostic in self.refusals_first(trial.diagnostics):
             if diagnostic.severity == "error":
                 self.sink.error(diagnostic.message, diagnostic.span, diagnostic.notes)
@@ -234,6 +236,13 @@ class Checker(ExpressionChecker):
                 and not ctx.return_type.is_void and not ctx.saw_return_value:
             self.sink.error(f"function '{owner.name}' must return a {ctx.return_type.friendly()} value",
                             owner.name_span)
+        for symbol in ctx.all_locals:
+            if symbol.resizable and symbol.max_count != ctx.array_sizes.get(symbol.decl_key):
+                ctx.new_sizes[symbol.decl_key] = symbol.max_count
+            if symbol.resizable and symbol.max_count == 0:
+                self.sink.error(f"the size of '{symbol.name}[]' must come from an array literal "
+                                f"initialiser or from push(): pfman sizes every array at compile time",
+                                symbol.decl_span)
         for symbol in ctx.all_locals:
             if symbol.reads == 0 and not is_error(symbol.type):
                 if symbol.writes > 0:
@@ -326,12 +335,24 @@ class Checker(ExpressionChecker):
         if spec.output:
             self.sink.error("'output' applies to parameters, not local variables", spec.span)
         for declarator in stmt.declarators:
-            size = self.unsized_length(declarator.array_size, declarator.init, declarator.name,
-                                       declarator.name_span)
+            key = id(declarator)
+            init_length = None
+            if declarator.array_size == ast.UNSIZED:        # RenderMan's resizable a[]
+                init_length = len(declarator.init.elements) if isinstance(
+                    declarator.init, (ast.ArrayLit, ast.Tuple)) else 0
+                if declarator.init is not None and not init_length:
+                    self.sink.error(f"the size of '{declarator.name}[]' must come from an array "
+                                    f"literal initialiser, such as {declarator.name}[] = {{1, 2, 3}}, "
+                                    f"or from push()", declarator.name_span)
+                size = max(1, ctx.array_sizes.get(key, init_length))
+            else:
+                size = declarator.array_size
             dtype = self.resolve_typespec(spec, size)
+            init_type = dtype
+            if init_length and not is_error(dtype) and init_length != size:
+                init_type = Type(dtype.base, (init_length,) + dtype.shape[1:], dtype.attribute)
             if not is_error(dtype) and dtype.is_void:
                 dtype = ERROR_T
-            key = id(declarator)
             if spec.detail is not None:
                 uniform = spec.detail == "uniform"
                 detail = spec.detail
@@ -342,11 +363,16 @@ class Checker(ExpressionChecker):
                             decl_key=key)
             if not uniform and detail == "inferred":
                 symbol.varying_notes = ctx.inferred_varying[key]
+            if init_length is not None:
+                symbol.resizable = True
+                symbol.count = symbol.max_count = init_length
+                declarator.resizable_length = init_length
             if declarator.init is not None:
                 ctx.uniform_target = spec.detail == "uniform"
-                self.check_expr(declarator.init, ctx, dtype)
+                self.check_expr(declarator.init, ctx, init_type)
                 ctx.uniform_target = False
-                self.check_assignable(declarator.init, dtype, declarator.init.span, f"'{declarator.name}'")
+                self.check_assignable(declarator.init, init_type, declarator.init.span,
+                                      f"'{declarator.name}'")
             declarator.symbol = symbol
             if declarator.init is not None:
                 self.check_store_uniformity(symbol, declarator.init, declarator.name_span, ctx)
@@ -452,9 +478,11 @@ class Checker(ExpressionChecker):
         stmt.varying_control = notes is not None
         if notes is not None:
             ctx.control.append(notes)
+        ctx.branches += 1
         self.check_scoped(stmt.then_branch, ctx)
         if stmt.else_branch is not None:
             self.check_scoped(stmt.else_branch, ctx)
+        ctx.branches -= 1
         if notes is not None:
             ctx.control.pop()
 

@@ -514,6 +514,10 @@ class _Lowerer(BuiltinLowering):
             var = self.symbol_value(d.symbol, d.name_span)
             if d.init is None:
                 self.emit("declare", None, var.uniform, [var], d.name_span)
+            elif getattr(d, "resizable_length", None) and d.resizable_length != var.type.shape[0]:
+                # a resizable a[] = {...} holds more than its initialiser: the rest is 0
+                parts = [self.expr(x) for x in d.init.elements]
+                self.assign(var, self.build(parts, var.type, var.uniform, d.span), d.span)
             else:
                 self.assign(var, self.expr(d.init), d.span)
 

@@ -26,7 +26,9 @@ Contract: ``lower_builtin(e)`` lowers a checked call of one of ``LOWERED``
   space, to space or matrix, value) and ``attrs["how"]`` point / vector /
   normal; a point/vector/normal constructor with a space is a transform
   from that space to "current";
-* ``arraylength``: a constant.
+* ``arraylength``: a constant;
+* ``push(a, v)``: an insert at the element the checker counted, ``pop(a)`` a
+  read of it (resize and reserve only change the checker's count).
 """
 from __future__ import annotations
 
@@ -42,7 +44,7 @@ NOISE_OFFSETS = (Fraction(0), Fraction(7751, 100), Fraction(15313, 100))
 
 HOST_QUERIES = ("option", "attribute", "rendererinfo", "textureinfo")
 HOST_STRINGS = ("concat", "format", "match", "printf")
-LOWERED = frozenset(("comp", "xcomp", "ycomp", "zcomp",
+LOWERED = frozenset(("comp", "xcomp", "ycomp", "zcomp", "push", "pop", "resize", "reserve",
                      "setcomp", "setxcomp", "setycomp", "setzcomp", "random", "Du", "Dv",
                      "texture", "environment", "shadow", "transform", "vtransform", "ntransform",
                      "arraylength") + HOST_QUERIES + HOST_STRINGS)
@@ -73,6 +75,8 @@ class BuiltinLowering:
             return self.emit("call", t, True, args, e.span, callee=name, callee_kind="host")
         if name == "arraylength":
             return Const(Fraction(e.constant), FLOAT_T)
+        if name in ("push", "pop", "resize", "reserve"):
+            return self.lower_resizable(e)
         if name == "random":
             t = self.ir_type(e)
             if e.uniform:
@@ -135,6 +139,23 @@ class BuiltinLowering:
         if not base.uniform:
             value = self.on_array(value, e.span)
             index = self.varying_index(index, e.span)
+        new = self.emit("insert", base.type, base.uniform, [base, index, value], e.span)
+        self.store(e.target, new, e.span)
+        return None
+
+    # ------------------------------------------------------------------ resizable arrays
+    def lower_resizable(self, e):
+        """push: an insert at the element the checker counted; pop: a read of
+        it; resize and reserve change only the checker's count."""
+        if e.name in ("resize", "reserve"):
+            return None
+        base = self.expr(e.target)
+        index = Const(Fraction(e.element_index), FLOAT_T)
+        if e.name == "pop":
+            return self.index_value(base, index, self.ir_type(e), base.uniform, e.span)
+        value = self.convert(self.expr(e.args[1]), base.type.element(), base.uniform, e.span)
+        if not base.uniform:
+            value = self.on_array(value, e.span)
         new = self.emit("insert", base.type, base.uniform, [base, index, value], e.span)
         self.store(e.target, new, e.span)
         return None

@@ -167,6 +167,9 @@ class Symbol:
     constant: Fraction | None = None
     standard: StandardParam | None = None
     decl_key: object = None
+    resizable: bool = False       # declared a[]: push/pop/resize change `count` (pfman.check_builtins)
+    count: int = 0                # a resizable array's length here (the walk's program point)
+    max_count: int = 0            # ... and the most it reaches: its size
 
 
 @dataclass
@@ -203,6 +206,9 @@ class BodyContext:
     uses_illuminance: bool = False
     saw_return_value: bool = False
     uniform_target: bool = False          # checking a value stored into a declared-uniform variable
+    array_sizes: dict = field(default_factory=dict)    # decl_key -> size of a resizable array
+    new_sizes: dict = field(default_factory=dict)      # sizes found this iteration that differ
+    branches: int = 0                     # depth of if/loop statements (uniform or varying)
 
 
 def describe_varying_symbol(symbol: Symbol, span: Span) -> tuple:

@@ -480,3 +480,12 @@ def light_shadowspot(params, Ps):
             total += (ok & (mz - p["bias"] > d)).astype(float)
         Cl = Cl * (1 - total / n)[:, None]
     return {"Cl": np.where(inside[:, None], Cl, 0.0), "L": L, "ambient": False}
+
+
+def surface_resizable(params, g):
+    s, t = g["s"], g["t"]
+    n = len(s)
+    # a: s, t, st, 2 (length 4), pop -> 2, push 5, push s + 1: s, t, st, 5, s + 1
+    # b: t, then resized to 3 (the new elements are 0)
+    return {"total": s + t + s * t + 5 + (s + 1) + t, "len": np.full(n, 4 * 10 + 5 + 300.0),
+            "last": s + 1, "popped": np.full(n, 2.0)}
