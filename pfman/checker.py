@@ -441,7 +441,9 @@ class Checker(ExpressionChecker):
     def stmt_ExprStmt(self, stmt: ast.ExprStmt, ctx: BodyContext) -> None:
         self.check_expr(stmt.expr, ctx, None)
         if not isinstance(stmt.expr, ast.Call):
-            self.sink.warning("this expression has no effect", stmt.expr.span)
+            names = sorted({n.name for n in _names_in(stmt.expr)})
+            what = f" (it reads {', '.join(repr(n) for n in names)} and stores nothing)" if names else ""
+            self.sink.warning(f"this expression has no effect{what}", stmt.expr.span)
 
     def stmt_ExternVar(self, stmt: ast.ExternVar, ctx: BodyContext) -> None:
         """``extern type name;``: a use of the standard parameter ``name``."""
@@ -686,6 +688,22 @@ class Checker(ExpressionChecker):
                         item.globals_used[gname] = GlobalUse(gname, use.type, use.uniform, use.read,
                                                              use.written, False, use.first_use, callee)
                 pending.extend(c for c, _ in getattr(signature.node, "calls", []))
+
+
+def _names_in(expr) -> list:
+    """The variables an expression reads (for messages)."""
+    out, stack = [], [expr]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, ast.Name):
+            out.append(node)
+        elif isinstance(node, ast.Expr):
+            for value in vars(node).values():
+                if isinstance(value, ast.Expr):
+                    stack.append(value)
+                elif isinstance(value, list):
+                    stack.extend(v for v in value if isinstance(v, ast.Expr))
+    return out
 
 
 def check_program(program: ast.Program, sink: DiagnosticSink) -> None:
