@@ -57,7 +57,9 @@ def describe(compiled, uniforms: dict, lights: list, variant: str = "exact") -> 
               "P": np.tile([0.0, 0.0, 3.0], (n, 1)), "N": np.tile([0.0, 0.0, -1.0], (n, 1)),
               "I": np.tile([0.0, 0.0, 1.0], (n, 1)), "Cs": np.ones((n, 3)),
               "Os": np.ones((n, 3)), "dPdu": np.tile([1.0, 0, 0], (n, 1)),
-              "dPdv": np.tile([0, 1.0, 0], (n, 1))}
+              "dPdv": np.tile([0, 1.0, 0], (n, 1)),
+              "u": (i % MEASURE_W + 0.5) / MEASURE_W, "v": (i // MEASURE_W + 0.5) / MEASURE_H,
+              "du": np.full(n, 1 / MEASURE_W), "dv": np.full(n, 1 / MEASURE_H)}
     env = DEFAULT_ENVIRONMENT.with_textures({})      # empty texture memory: lookups give their fill
     if shader.kind == "surface":
         result = shader.run(region, uniforms, [(Shader(c, variant=variant), u) for c, u in lights],

@@ -355,8 +355,8 @@ _CORPUS_LIGHTS: dict = {}
 def sample_inputs(width: int = 8, height: int = 4) -> dict:
     """Standard globals for a ``width`` x ``height`` region (fixed seed 1): s, t
     at texel centres, P on a plane at z = 3, N jittered around -z, I = +z,
-    Cs = 0.8, Os = 1, dPdu = x, dPdv = y.  Only varying loops make cycles
-    depend on these values."""
+    Cs = 0.8, Os = 1, dPdu = x, dPdv = y, u, v = s, t and du, dv their
+    spacing.  Only varying loops make cycles depend on these values."""
     n = width * height
     i = np.arange(n)
     rng = np.random.default_rng(1)
@@ -365,7 +365,9 @@ def sample_inputs(width: int = 8, height: int = 4) -> dict:
             "P": np.stack([i % width / width, i // width / height, np.full(n, 3.0)], axis=-1),
             "N": N, "I": np.tile([0.0, 0.0, 1.0], (n, 1)), "Cs": np.full((n, 3), 0.8),
             "Os": np.ones((n, 3)), "dPdu": np.tile([1.0, 0, 0], (n, 1)),
-            "dPdv": np.tile([0, 1.0, 0], (n, 1))}
+            "dPdv": np.tile([0, 1.0, 0], (n, 1)),
+            "u": (i % width + 0.5) / width, "v": (i // width + 0.5) / height,
+            "du": np.full(n, 1 / width), "dv": np.full(n, 1 / height)}
 
 
 def _light(item) -> tuple:
