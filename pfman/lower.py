@@ -136,20 +136,6 @@ class _Lowerer(BuiltinLowering):
             return Const(operand.value, target)
         return self.emit("convert", target, uniform, [operand], span)
 
-    def scalar_matrix(self, operand, uniform, span):
-        from .types import MATRIX_T
-        if isinstance(operand, Const):
-            zero = Fraction(0)
-            return self.convert(Const(tuple(operand.value if k % 5 == 0 else zero for k in range(16)),
-                                      MATRIX_T), MATRIX_T, uniform, span)
-        operand = self.to_float(operand, uniform, span)
-        if operand.uniform:
-            value = self.emit("call", MATRIX_T, True, [operand], span, callee="scalar_matrix",
-                              callee_kind="builtin")
-            return self.convert(value, MATRIX_T, uniform, span)
-        zero = Const(Fraction(0), FLOAT_T)
-        return self.build([operand if k % 5 == 0 else zero for k in range(16)], MATRIX_T, False, span)
-
     def to_float(self, operand, uniform, span):
         t = operand.type
         if t.is_float or t.is_string:
@@ -189,27 +175,6 @@ class _Lowerer(BuiltinLowering):
             if kind == "global":
                 self.globals[symbol.name] = value
         return value
-
-    def fold_spaced_default(self, expr: ast.Expr) -> tuple:
-        """(Const or None, space): a default written in a named space, such as
-        ``point "shader" (0, 0, 0)``, folds to its value in that space, and
-        ``space`` = (space name, how) tells the generated code to take it to
-        current space with the frame's matrix (pfman.codegen); other defaults
-        fold as ``fold_default`` does, with space None."""
-        space = getattr(expr, "space", None)
-        if isinstance(expr, (ast.Constructor, ast.Cast)) and space and space != "rgb" \
-                and getattr(expr, "space_call", None) is None:
-            t = ir_type(expr)
-            how = "matrix" if t.is_matrix else {"transform_as_vector": "vector",
-                                                "transform_as_normal": "normal"}.get(t.attribute, "point")
-            expr.space = None
-            try:
-                value = self.fold_default(expr)
-            finally:
-                expr.space = space
-            if value is not None and (t.is_matrix or t.shape == (3,)):
-                return value, (space, how)
-        return self.fold_default(expr), None
 
     def fold_default(self, expr: ast.Expr) -> Const | None:
         """A parameter default as a `Const`: lowered into a block of its own and
@@ -381,19 +346,6 @@ class _Lowerer(BuiltinLowering):
         if e.space:
             return self.spaced(e, value, ir_type(e))
         return value
-
-    def spaced(self, e, value, t):
-        """``point "shader" (...)``: the value, given in that space, in current space."""
-        if t.is_matrix:
-            how = "matrix"
-        else:
-            how = {"transform_as_vector": "vector", "transform_as_normal": "normal"}.get(
-                t.attribute, "point")
-        if t.shape != (3,) and not t.is_matrix:
-            return value
-        value = self.convert(value, t, e.uniform, e.span)
-        return self.transform_op([Const(e.space, STRING_T), Const("current", STRING_T), value],
-                                 how, e, t)
 
     def expr_Call(self, e):
         callee = e.callee

@@ -25,7 +25,10 @@ Contract: ``lower_builtin(e)`` lowers a checked call of one of ``LOWERED``
 * transform, vtransform, ntransform: ``call transform`` with args (from
   space, to space or matrix, value) and ``attrs["how"]`` point / vector /
   normal; a point/vector/normal constructor with a space is a transform
-  from that space to "current";
+  from that space to "current" (``spaced``), and a parameter default
+  written in a space folds to its value there, the generated code taking it
+  to current space with the frame (``fold_spaced_default``); ``matrix m =
+  x`` is x times the identity (``scalar_matrix``);
 * ``arraylength``: a constant;
 * ``push(a, v)``: an insert at the element the checker counted, ``pop(a)`` a
   read of it (resize and reserve only change the checker's count).
@@ -34,8 +37,9 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+from . import ast
 from .ir import Block, Const, If
-from .types import BOOL_T, FLOAT, FLOAT_T, STRING_T, Type
+from .types import BOOL_T, FLOAT, FLOAT_T, MATRIX_T, STRING_T, Type
 
 #: Component k of a triple-valued noise or cellnoise is the scalar function
 #: at the argument shifted by NOISE_OFFSETS[k] (each coordinate; our choice:
@@ -58,6 +62,13 @@ def ir_type(expr) -> Type:
     if t is not None and t.is_fixed and expr.fixed_final is not None:
         return Type(expr.fixed_final, t.shape, t.attribute, t.unit)
     return t
+
+
+def transform_how(t) -> str:
+    """How a value of type ``t`` moves between spaces: point, vector, normal, matrix."""
+    if t.is_matrix:
+        return "matrix"
+    return {"transform_as_vector": "vector", "transform_as_normal": "normal"}.get(t.attribute, "point")
 
 
 class BuiltinLowering:
@@ -106,6 +117,48 @@ class BuiltinLowering:
             value = self.on_array(value, e.span)
         return self.emit("call", t, e.uniform, spaces + [value], e.span, callee="transform",
                          callee_kind="builtin", how=how)
+
+    # ------------------------------------------------------------------ spaces and matrices
+    def spaced(self, e, value, t):
+        """``point "shader" (...)``: the value, given in that space, in current space."""
+        if t.shape != (3,) and not t.is_matrix:
+            return value
+        value = self.convert(value, t, e.uniform, e.span)
+        return self.transform_op([Const(e.space, STRING_T), Const("current", STRING_T), value],
+                                 transform_how(t), e, t)
+
+    def scalar_matrix(self, operand, uniform, span):
+        if isinstance(operand, Const):
+            zero = Fraction(0)
+            return self.convert(Const(tuple(operand.value if k % 5 == 0 else zero for k in range(16)),
+                                      MATRIX_T), MATRIX_T, uniform, span)
+        operand = self.to_float(operand, uniform, span)
+        if operand.uniform:
+            value = self.emit("call", MATRIX_T, True, [operand], span, callee="scalar_matrix",
+                              callee_kind="builtin")
+            return self.convert(value, MATRIX_T, uniform, span)
+        zero = Const(Fraction(0), FLOAT_T)
+        return self.build([operand if k % 5 == 0 else zero for k in range(16)], MATRIX_T, False, span)
+
+    def fold_spaced_default(self, expr) -> tuple:
+        """(Const or None, space): a default written in a named space, such as
+        ``point "shader" (0, 0, 0)``, folds to its value in that space, and
+        ``space`` = (space name, how) tells the generated code to take it to
+        current space with the frame's matrix (pfman.codegen); other defaults
+        fold as ``fold_default`` does, with space None."""
+        space = getattr(expr, "space", None)
+        if isinstance(expr, (ast.Constructor, ast.Cast)) and space and space != "rgb" \
+                and getattr(expr, "space_call", None) is None:
+            t = ir_type(expr)
+            how = transform_how(t)
+            expr.space = None
+            try:
+                value = self.fold_default(expr)
+            finally:
+                expr.space = space
+            if value is not None and (t.is_matrix or t.shape == (3,)):
+                return value, (space, how)
+        return self.fold_default(expr), None
 
     # ------------------------------------------------------------------ components
     def component_index(self, e, values):
