@@ -644,7 +644,7 @@ def _table_lookup(ins: isa.TableLookup, region: Region) -> None:
     for flag, entry in zip(flags, ins.values):
         sent = [b for v in entry for b in _host_bytes(v, ins.fmt)]
         planes = [alu.const(b, region.lanes) for b in sent]
-        out = alu.select_word(flag, planes, out)
+        out = words.select_word(flag, planes, out)
     region.write_planes(ins.dst, out)
 
 

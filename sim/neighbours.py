@@ -39,7 +39,7 @@ from __future__ import annotations
 import numpy as np
 
 import fixedfloat as ff
-from fixedfloat import Float, alu
+from fixedfloat import Float, alu, words
 
 from .execute import FLOAT_ROUNDING, register
 from .isa import NeighbourDifference
@@ -78,8 +78,8 @@ def _neighbour_difference(ins: NeighbourDifference, region: Region) -> None:
     after = [alu.move(_shifted(p, region, ins.axis, +1)) for p in own]
     before = [alu.move(_shifted(p, region, ins.axis, -1)) for p in own]
     edge = alu.flag_from(edge_mask(region, ins.axis))
-    a = alu.select_word(edge, own, after)          # the minuend: next, or self at the edge
-    b = alu.select_word(edge, before, own)         # the subtrahend: self, or previous at the edge
+    a = words.select_word(edge, own, after)          # the minuend: next, or self at the edge
+    b = words.select_word(edge, before, own)         # the subtrahend: self, or previous at the edge
     bits = [np.zeros(region.lanes, dtype=np.uint64), np.zeros(region.lanes, dtype=np.uint64)]
     for k in range(n):
         bits[0] |= a[k].astype(np.uint64) << np.uint64(8 * k)
