@@ -369,11 +369,12 @@ def _coords(region: Region, addr: int, fmt) -> np.ndarray:
 @register(TextureLookup)
 def _texture(ins: TextureLookup, region: Region) -> None:
     image = region.texture(ins.texture)
-    if ins.channel >= 0:
-        arr = np.asarray(image)
+    if ins.channel >= 0 and np.ndim(image) != 2:     # a 2-D image is luminance: every
+        arr = np.asarray(image)                       # channel reads it (GL_LUMINANCE)
         if arr.ndim != 3 or ins.channel >= arr.shape[2]:
             raise ValueError(f"texture {ins.texture!r} has shape {arr.shape}; channel "
-                             f"{ins.channel} needs an (h, w, c) image with c > {ins.channel}")
+                             f"{ins.channel} needs an (h, w, c) image with c > {ins.channel}, "
+                             f"or a 2-D (luminance) image")
         image = arr[:, :, ins.channel]
     s = _coords(region, ins.s, ins.coord_fmt)
     t = _coords(region, ins.t, ins.coord_fmt)

@@ -12,16 +12,24 @@ Contract
   top: each colour component clamped to [0, 1], the n x n samples of a pixel
   averaged (a box filter, summed in a fixed order in binary64), times 255,
   rounded to nearest (ties to even).  Samples nothing was drawn on have the
-  glClearColor.
+  glClearColor.  With ``keep_samples=True`` it also keeps every sample's
+  shaded colour as the array computed it (binary32, not clamped; the clear
+  colour, rounded to binary32, where nothing was drawn): ``samples()``,
+  (rows, columns, 3) float32, row 0 at the top -- for reading results back
+  exactly (e.g. an escape count a shader writes into Ci), which the 8-bit
+  image cannot.
 * ``Frame``: ``image``, ``save(path)`` (PNG, 8-bit RGB), ``regions`` (one
   ``RegionRecord`` per region: index, shading node, cycles, us, instances
-  and lights present, transfer bytes, cycles by part, cycles without light
-  sharing), ``frame_us`` (the busiest shading node's total: rendering and
-  composition overlap with shading, seed 5.1/6.2), ``fps`` (1e6 /
-  frame_us), ``bandwidth`` (composition bytes per sample and per pixel, per
-  instance and in total, beside the seed's budget), ``timings`` (wall-clock
-  seconds per stage of the simulation: the only field that depends on the
-  machine running it).
+  and lights present (names), transfer bytes, cycles by part, cycles
+  without light sharing, pixel-memory bytes free (sim.shading_node), the
+  instances' shader IDs), ``frame_us`` (the busiest shading node's total:
+  rendering and composition overlap with shading, seed 5.1/6.2), ``fps``
+  (1e6 / frame_us), ``frame_us_for(S)`` the same for S shading nodes (node
+  k shades regions k, k+S, ...; the regions' cycles do not depend on S),
+  ``bandwidth`` (composition bytes per sample and per pixel, per instance
+  and in total, beside the seed's budget), ``samples`` (the kept sample
+  colours, or None), ``timings`` (wall-clock seconds per stage of the
+  simulation: the only field that depends on the machine running it).
 """
 from __future__ import annotations
 
@@ -36,7 +44,7 @@ from .raster import REGION_H, REGION_W, SampleGrid, region_origin
 
 class FrameBuffer:
     def __init__(self, grid: SampleGrid, clear_color=(0.0, 0.0, 0.0), rw: int = REGION_W,
-                 rh: int = REGION_H):
+                 rh: int = REGION_H, keep_samples: bool = False):
         if rw % grid.n or rh % grid.n:
             raise ValueError(f"a {rw}x{rh} region does not hold whole pixels of "
                              f"{grid.n}x{grid.n} samples")
@@ -46,6 +54,10 @@ class FrameBuffer:
         # pixels, row 0 at the top, padded to whole regions
         self.pixels = np.zeros((ny * rh // grid.n, nx * rw // grid.n, 3), dtype=np.uint8)
         self.pixels[...] = self.quantize(self.clear[None, None, :])
+        self.kept = None
+        if keep_samples:
+            self.kept = np.empty((ny * rh, nx * rw, 3), dtype=np.float32)
+            self.kept[...] = self.clear.astype(np.float32)
 
     @staticmethod
     def quantize(c: np.ndarray) -> np.ndarray:
@@ -60,6 +72,8 @@ class FrameBuffer:
         block[...] = self.clear
         covered = (np.asarray(ids) != 0).reshape(self.rh, self.rw, 1)
         np.copyto(block, np.asarray(result.colors).reshape(self.rh, self.rw, 3), where=covered)
+        if self.kept is not None:
+            self.kept[y0:y0 + self.rh, x0:x0 + self.rw] = block
         block = np.clip(block, 0.0, 1.0)
         acc = None
         for j in range(n):
@@ -71,6 +85,12 @@ class FrameBuffer:
 
     def image(self) -> np.ndarray:
         return self.pixels[:self.grid.height, :self.grid.width].copy()
+
+    def samples(self):
+        """The kept sample colours (module doc), or None."""
+        if self.kept is None:
+            return None
+        return self.kept[:self.grid.rows, :self.grid.columns].copy()
 
 
 def write_png(path, image: np.ndarray) -> None:
@@ -103,6 +123,8 @@ class RegionRecord:
     parts: dict = field(default_factory=dict)        # kind -> cycles
     cycles_unshared: int = 0
     unshared_lights: list = field(default_factory=list)
+    bytes_free: int | None = None                    # pixel memory left (None: nothing shaded)
+    shader_ids: list = field(default_factory=list)   # the instances present, by shader ID
 
 
 @dataclass
@@ -114,6 +136,7 @@ class Frame:
     timings: dict = field(default_factory=dict)
     instances: dict = field(default_factory=dict)     # shader ID -> name
     lights: dict = field(default_factory=dict)        # light ID -> name
+    samples: np.ndarray | None = None                 # kept sample colours (float32)
 
     def save(self, path) -> None:
         write_png(path, self.image)
@@ -129,6 +152,16 @@ class Frame:
     @property
     def frame_us(self) -> float:
         return max(self.node_us) if self.regions else 0.0
+
+    def frame_us_for(self, shading_nodes: int) -> float:
+        """The frame time with ``shading_nodes`` nodes (module doc)."""
+        if isinstance(shading_nodes, bool) or not isinstance(shading_nodes, int) \
+                or shading_nodes < 1:
+            raise ValueError(f"shading_nodes must be a positive integer, got {shading_nodes!r}")
+        out = [0.0] * shading_nodes
+        for r in self.regions:
+            out[r.index % shading_nodes] += r.us
+        return max(out) if self.regions else 0.0
 
     @property
     def fps(self) -> float:

@@ -338,7 +338,9 @@ class TextureLookup(Instruction):
     image is converted (half_even, saturating; binary32 nearest-even for a
     FloatFormat) -- texture memory holds it in ``fmt``.  ``fmt`` and
     ``coord_fmt`` may be Fixed or Float formats; ``channel >= 0`` picks one
-    channel of an ``(h, w, c)`` image (a colour texture is three lookups).  Cost: ``TEXTURE_ACCESS_CYCLES`` + one cycle per coordinate
+    channel of an ``(h, w, c)`` image (a colour texture is three lookups); a
+    2-D image is a luminance texture, whose every channel is its value
+    (OpenGL's GL_LUMINANCE).  Cost: ``TEXTURE_ACCESS_CYCLES`` + one cycle per coordinate
     byte (micro-op ``"texture"``) + one ``store`` per result byte."""
 
     dst: int

@@ -57,6 +57,13 @@ What a region costs (everything its array executes)
    streams skip ambient lights (RenderMan).
 5. The final post-illum segments; Ci is read back from each instance's slot.
 
+Memory in use: ``RegionResult.peak_bytes`` is the top of what the region's
+streams used -- every instance's fixed and working areas, and each light's
+communication slots and working area where the node placed it -- and
+``base_bytes`` what the machine leaves below its own bytes (``MACHINE_BASE``
+less one select flag per instance); ``bytes_free`` is their difference (the
+pre-shade's scratch, used before any shader runs, is not counted).
+
 Cycles never depend on addresses, so a region covered by one instance costs
 ``Shader.run``'s cycles for its streams and lights, plus the machine's own
 parts (pre-shade, select, load).  ``RegionResult.cycles_unshared`` is what
@@ -185,6 +192,12 @@ class RegionResult:
     unshared_lights: list = field(default_factory=list)
     transfer_bytes: int = 0
     samples: dict = field(default_factory=dict)   # shader ID -> samples it covers
+    peak_bytes: int = 0                   # top of the pixel memory the streams used
+    base_bytes: int = MACHINE_BASE        # what the machine leaves below its own bytes
+
+    @property
+    def bytes_free(self) -> int:
+        return self.base_bytes - self.peak_bytes
 
     @property
     def cycles(self) -> int:
@@ -251,6 +264,7 @@ class _Node:
                                    transfer_bytes=job.transfer_bytes)
         self.ids = sorted(int(s) for s in job.maps)
         self.base = MACHINE_BASE - len(self.ids)      # below the select flags
+        self.result.base_bytes = self.base
         self.shaders = {sid: shader_for("surface", sid, plan.instances[sid].source,
                                         plan.instances[sid].variant) for sid in self.ids}
         self.lights = [(lt, shader_for("light", lt.light_id, lt.source, lt.variant))
@@ -315,6 +329,7 @@ class _Node:
                     f"(P, shader ID, compare constant, one select flag per instance in the "
                     f"region): at most {self.base}")
             top = max(top, sh.allocation.fixed_bytes)
+            self.result.peak_bytes = max(self.result.peak_bytes, sh.allocation.used_bytes)
         if top + PRESHADE_BYTES > self.base:
             raise MemoryError(f"no room for the pre-shade's {PRESHADE_BYTES} bytes above the "
                               f"fixed areas ({top} bytes) and below {self.base}")
@@ -413,6 +428,7 @@ class _Node:
         need = top + light.allocation.peak
         if need > self.base:
             return None, need
+        self.result.peak_bytes = max(self.result.peak_bytes, need)
         base = top - light.allocation.fixed_bytes
         streams = light.streams(lu, False, base=base, ps_addr=P_ADDR, fixed_at=fixed_at)
         return [ins for _, part in streams for ins in part], fixed_at

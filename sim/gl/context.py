@@ -19,7 +19,9 @@ variant for every shader ("exact" or "fast", seed 6.1.4); ``executor`` and
 ``workers`` (sim.gl.frame); ``region`` the region size in samples (default
 128 x 64, the seed's; smaller only for tests: cycles do not depend on it);
 ``node_seed`` the seed of the triangle-to-node assignment; ``progress`` a
-callable ``(regions done, regions)`` called while regions shade.
+callable ``(regions done, regions)`` called while regions shade;
+``keep_samples`` keeps every sample's shaded colour in ``Frame.samples``
+(binary32, unclamped: sim.framebuffer).
 
 State choices where OpenGL leaves room or the machine differs (the rest is
 OpenGL 1.x's): the depth test and glDepthFunc in effect at glFinish apply to
@@ -64,7 +66,8 @@ class Context(TransformState, VertexState, ShadingState):
     def __init__(self, width: int, height: int, *, samples: int = 1, render_nodes: int = 1,
                  shading_nodes: int = 1, engine: str = "fast", executor=None,
                  workers: int | None = None, variant: str = "exact",
-                 region: tuple = (REGION_W, REGION_H), node_seed: int = 0, progress=None):
+                 region: tuple = (REGION_W, REGION_H), node_seed: int = 0, progress=None,
+                 keep_samples: bool = False):
         for name, v in (("width", width), ("height", height), ("render_nodes", render_nodes),
                         ("shading_nodes", shading_nodes)):
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
@@ -86,6 +89,7 @@ class Context(TransformState, VertexState, ShadingState):
             raise GLError("Context", region, f"a region must hold whole pixels of "
                           f"{self.grid.n}x{self.grid.n} samples")
         self.node_seed, self.progress = node_seed, progress
+        self.keep_samples = bool(keep_samples)
         from .frame import as_executor, default_workers
         self._executor = as_executor(executor)
         self._own_pool = None

@@ -237,7 +237,7 @@ def render(ctx) -> Frame:
     window = 2 * ctx.workers + 2
     nx, ny = grid.region_counts(ctx.region_w, ctx.region_h)
     total = nx * ny
-    fb = FrameBuffer(grid, ctx.clear_color, ctx.region_w, ctx.region_h)
+    fb = FrameBuffer(grid, ctx.clear_color, ctx.region_w, ctx.region_h, ctx.keep_samples)
     records, pending = {}, {}
     per_instance = {sid: 0 for sid in shader_ids}
     done = 0
@@ -264,7 +264,8 @@ def render(ctx) -> Frame:
                 index, index % ctx.shading_nodes, res.cycles, res.us,
                 [plan.instances[s].name for s in res.instances],
                 [lt.name for lt in plan.lights if lt.light_id in res.lights],
-                res.transfer_bytes, parts, res.cycles_unshared, res.unshared_lights)
+                res.transfer_bytes, parts, res.cycles_unshared, res.unshared_lights,
+                res.bytes_free if res.instances else None, list(res.instances))
             timings["frame_buffer_s"] += time.perf_counter() - t0
             done += 1
             if ctx.progress is not None:
@@ -304,7 +305,7 @@ def render(ctx) -> Frame:
     timings["wall_s"] = time.perf_counter() - t_start
     return Frame(image, regions, ctx.shading_nodes, bandwidth, timings,
                  {s: plan.instances[s].name for s in shader_ids},
-                 {lt.light_id: lt.name for lt in plan.lights})
+                 {lt.light_id: lt.name for lt in plan.lights}, fb.samples())
 
 
 def _bound_bytes(ctx, sid) -> int:

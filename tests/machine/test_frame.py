@@ -242,3 +242,61 @@ def test_texture_memory_reaches_the_shader():
     # texture row 0 is t = 0, the bottom of the quad; image row 0 is the top
     assert (img[12, 3] == [255, 0, 0]).all() and (img[12, 12] == [0, 255, 0]).all()
     assert (img[3, 3] == [0, 0, 255]).all() and (img[3, 12] == [255, 255, 255]).all()
+
+
+def test_kept_samples_are_what_the_image_blends(mixed_frame):
+    """keep_samples: every sample's shaded colour (binary32, unclamped); the
+    image is their clamped box-filter average, quantised (sim.framebuffer)."""
+    kept = render(scenes.mixed, keep_samples=True)
+    assert mixed_frame.samples is None
+    s = kept.samples
+    assert s.shape == (48 * 2, 64 * 2, 3) and s.dtype == np.float32
+    c = np.clip(s.astype(np.float64), 0, 1)
+    box = (c[0::2, 0::2] + c[0::2, 1::2] + c[1::2, 0::2] + c[1::2, 1::2]) / 4
+    # the image blends the clear colour in binary64, the kept samples hold it in
+    # binary32: compare the pixels whose four samples were all shaded
+    clear = np.float32([0.1, 0.2, 0.3])
+    drawn = (s != clear).any(axis=2)
+    full = drawn[0::2, 0::2] & drawn[0::2, 1::2] & drawn[1::2, 0::2] & drawn[1::2, 1::2]
+    assert full.mean() > 0.5
+    assert (np.rint(box * 255).astype(np.uint8)[full] == kept.image[full]).all()
+    assert (kept.image == mixed_frame.image).all()
+    assert (s[0, 0] == clear).all()                        # nothing drawn: the clear colour
+
+
+def test_frame_time_for_other_node_counts(mixed_frame):
+    f = mixed_frame
+    assert f.frame_us_for(f.shading_nodes) == f.frame_us
+    assert f.frame_us_for(1) == pytest.approx(sum(r.us for r in f.regions))
+    assert f.frame_us_for(len(f.regions)) == max(r.us for r in f.regions)
+    with pytest.raises(ValueError, match="positive integer"):
+        f.frame_us_for(0)
+
+
+def test_bytes_free_of_a_region():
+    """An unlit surface alone: what is left below the machine's 16 bytes and
+    one select flag is 256 - 17 - the surface's own bytes; two instances in a
+    region leave one flag byte less."""
+    from pfman import compile_file
+    from sim.shading_node import MACHINE_BASE
+    used = compile_file(str(gl.shaders.CORPUS / "constant.pf")).allocation.used_bytes
+
+    def scene():
+        scenes.ortho()
+        glShaderEXT(GL_OPENGL_SHADER_EXT)              # GL_LIGHTING off: constant.pf
+        scenes.quad(-1, -1, 0, 1)
+        glLoadExtensionCodeEXT("brick.pf")
+        b = glNewShaderEXT("brick")
+        glEndShaderEXT()
+        glShaderEXT(b)
+        scenes.quad(0, -1, 1, 1)
+
+    frame = render(scene, 32, 16, samples=1, region=(16, 16))
+    left, right = frame.regions
+    assert left.shader_ids == [2] and right.shader_ids == [3]
+    assert MACHINE_BASE == 240 and left.bytes_free == 240 - 1 - used
+    assert 0 < right.bytes_free < 240 - 1
+    both = render(scene, 32, 16, samples=1, region=(32, 16)).regions[0]
+    assert both.shader_ids == [2, 3] and both.bytes_free == right.bytes_free - 1
+    empty = render(lambda: scenes.ortho(), 16, 16, samples=1, region=(16, 16)).regions[0]
+    assert empty.bytes_free is None and empty.shader_ids == []

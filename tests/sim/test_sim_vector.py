@@ -130,6 +130,18 @@ def test_float_texture_lookup_of_a_colour_channel():
     assert np.array_equal(r.load_float(8, FLOAT32).to_numpy(), want.astype(F))
 
 
+def test_colour_lookup_of_a_luminance_texture_reads_it_in_every_channel():
+    img = np.arange(8.0).reshape(2, 4) / 8
+    r = Region(4, 1, textures={"lum": img, "rgb": np.zeros((2, 4, 3))})
+    r.store_float(0, Float.from_float((np.arange(4) + 0.5) / 4), masked=False)
+    r.store_float(4, Float.from_float(np.full(4, 0.75)), masked=False)
+    run([TextureLookup(8 + 4 * c, 0, 4, "lum", FLOAT32, FLOAT32, channel=c) for c in range(3)], r)
+    for c in range(3):
+        assert r.load_float(8 + 4 * c, FLOAT32).to_numpy().tolist() == [0.5, 0.625, 0.75, 0.875]
+    with pytest.raises(ValueError, match="channel 3 needs an"):
+        run([TextureLookup(8, 0, 4, "rgb", FLOAT32, FLOAT32, channel=3)], r)
+
+
 def test_vector_engines_agree():
     out = {}
     for eng in ("microcode", "fast"):
