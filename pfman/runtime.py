@@ -371,8 +371,15 @@ def _light(item) -> tuple:
     return (lt if isinstance(lt, Shader) else Shader(lt)), u
 
 
+#: The texture memory of ``region_cost``: a grey luminance image under the
+#: name "" -- the default of a string parameter -- so a shader that looks up
+#: a texture named by a parameter left at its default can be costed (a
+#: lookup's cycles do not depend on the image).
+SAMPLE_TEXTURES = {"": np.full((4, 4), 0.5)}
+
+
 def region_cost(compiled, uniforms=None, lights=STANDARD_LIGHTS, variant: str = "exact",
-                width: int = 8, height: int = 4, inputs=None) -> tuple:
+                width: int = 8, height: int = 4, inputs=None, textures=None) -> tuple:
     """``(cycles, us)`` of shading one region with ``compiled`` (a compiled
     shader or a `Shader`) at these uniform values.
 
@@ -382,9 +389,11 @@ def region_cost(compiled, uniforms=None, lights=STANDARD_LIGHTS, variant: str = 
     Every PE runs every instruction, so the cycles are those of any region
     size (128x64 included) -- except that a varying loop runs until no PE is
     enabled, which depends on the pixels: ``inputs`` (default
-    ``sample_inputs(width, height)``) fixes them.  ``us`` at ``CLOCK_HZ``."""
+    ``sample_inputs(width, height)``) fixes them.  ``textures``: the region's
+    texture memory (default ``SAMPLE_TEXTURES``).  ``us`` at ``CLOCK_HZ``."""
     shader = compiled if isinstance(compiled, Shader) else Shader(compiled, variant)
-    region = Region(width, height)
+    region = Region(width, height,
+                    textures=dict(SAMPLE_TEXTURES if textures is None else textures))
     inputs = sample_inputs(width, height) if inputs is None else inputs
     if shader.kind == "surface":
         cycles = shader.run(region, uniforms, [_light(x) for x in lights], inputs).total

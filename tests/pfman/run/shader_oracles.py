@@ -281,15 +281,15 @@ def surface_pf_plastic(params, g, lights):
 def _mandel(p, g):
     cr = p["center_x"] + p["zoom"] * (2 * g["s"] - 1)
     ci = p["center_y"] + p["zoom"] * (2 * g["t"] - 1)
-    zr = zi = zr2 = zi2 = np.zeros_like(cr)
+    zr = zi = np.zeros_like(cr)
     count = np.zeros_like(cr)
     i = 0.0
     while i < p["max_iterations"]:
-        on = zr2 + zi2 < 4
-        nzi = 2 * zr * zi + ci
-        nzr = zr2 - zi2 + cr
-        zi, zr = np.where(on, nzi, zi), np.where(on, nzr, zr)
-        zr2, zi2 = np.where(on, zr * zr, zr2), np.where(on, zi * zi, zi2)
+        zr2, zi2 = zr * zr, zi * zi
+        on = zr2 + zi2 <= 4
+        prod = zr * zi
+        zi = np.where(on, prod + prod + ci, zi)
+        zr = np.where(on, zr2 - zi2 + cr, zr)
         count = count + on
         i += 1
     shade = count / p["max_iterations"]
@@ -304,42 +304,44 @@ def surface_mandelbrot_float(params, g, lights):
     return _mandel(_p(_MANDEL, params), g)
 
 
-def _wrap29(n: int) -> int:
-    """An integer count of 2**-29 wrapped into fixed<32,29> (two's complement)."""
-    return (n + (1 << 31)) % (1 << 32) - (1 << 31)
+def _wrap(n: int, bits: int) -> int:
+    """An integer wrapped into ``bits``-bit two's complement."""
+    return (n + (1 << (bits - 1))) % (1 << bits) - (1 << (bits - 1))
 
 
 def surface_mandelbrot_fixed(params, g, lights):
-    """Exact integer evaluation of the fixed<32,29> iteration.
+    """Exact integer evaluation of the fixed<32,29> iteration (integers count
+    2**-29 for z and c, 2**-42 for the squares and the product).
 
-    The prologue ``center + zoom*(2*s - 1)`` is float (binary32, evaluated
-    here with numpy float32 in the source's order), converted to
-    fixed<32,29> rounding down.  Every later step is exact: products and
-    sums of fixed values are exact integers, and each store into a
-    fixed<32,29> variable truncates (floor) to 2**-29 and wraps into
-    [-4, 4) -- the store rule of the width pass (pfman.ir ``convert``).
-    Intermediate formats narrower than the exact result (fixed<61,58>) wrap
-    too, which gives the same low bits modulo 2**32 after the final store.
-    The wrap matters: once |z|^2 reaches 4 it wraps negative, and a pixel
-    that has not yet escaped may keep iterating."""
+    The offset ``zoom*(2*s - 1)`` is binary32 (numpy float32 in the source's
+    order), converted to fixed<32,29> rounding down (floor); the centre (a
+    fixed<32,29> parameter: the defaults are exact) is added exactly.  Each
+    iteration: zr2 = floor(zr*zr / 2**16) (the 2**-58 product truncated to
+    fixed<48,42>), zi2 and p = floor(zr*zi / 2**16) likewise; while zr2 + zi2
+    <= 4: zi = floor(clamp(2p + ci, -4, 4 - 2**-29) / 2**13) and zr likewise
+    from zr2 - zi2 + cr -- the clamp at 2**-42, then the store's floor into
+    fixed<32,29>; count += 1.  Stores wrap (two's complement), which the
+    clamps make moot."""
     p = _p(_MANDEL, params)
     f = np.float32
     s, t = g["s"].astype(f), g["t"].astype(f)
-    cr = f(p["center_x"]) + f(p["zoom"]) * (f(2) * s - f(1))
-    ci = f(p["center_y"]) + f(p["zoom"]) * (f(2) * t - f(1))
+    dr = f(p["zoom"]) * (f(2) * s - f(1))
+    di = f(p["zoom"]) * (f(2) * t - f(1))
     one = 1 << 29
+    lo, hi = -4 << 42, (4 << 42) - (1 << 13)
+    cx, cy = (int(np.floor(p[k] * one)) for k in ("center_x", "center_y"))
     counts = []
-    for a, b in zip(cr.astype(np.float64), ci.astype(np.float64)):
-        cr_i = _wrap29(int(np.floor(a * one)))
-        ci_i = _wrap29(int(np.floor(b * one)))
-        zr = zi = zr2 = zi2 = 0
+    for a, b in zip(dr.astype(np.float64), di.astype(np.float64)):
+        cr_i = _wrap(_wrap(int(np.floor(a * one)), 32) + cx, 32)
+        ci_i = _wrap(_wrap(int(np.floor(b * one)), 32) + cy, 32)
+        zr = zi = 0
         n = 0
         for _ in range(int(p["max_iterations"])):
-            if zr2 + zi2 < 4 * one:
-                zi = _wrap29((2 * zr * zi) // one + ci_i)     # (2*zr*zi)/2**29 floored, + ci
-                zr = _wrap29(zr2 - zi2 + cr_i)
-                zr2 = _wrap29((zr * zr) // one)
-                zi2 = _wrap29((zi * zi) // one)
+            zr2, zi2 = (zr * zr) >> 16, (zi * zi) >> 16
+            if zr2 + zi2 <= 4 << 42:
+                prod = (zr * zi) >> 16
+                zi = _wrap(min(max(prod + prod + (ci_i << 13), lo), hi) >> 13, 32)
+                zr = _wrap(min(max(zr2 - zi2 + (cr_i << 13), lo), hi) >> 13, 32)
                 n += 1
         counts.append(n)
     count = np.array(counts, dtype=np.float64)
@@ -446,6 +448,139 @@ def surface_woodplanks(params, g, lights, noise=None):
     Ci = g["Os"] * (base * (p["Ka"] * ambient(lights, n) + p["Kd"] * diffuse(Nf, lights))
                     + (1 - in_gap)[:, None] * p["Ks"] * specular(Nf, V, p["roughness"], lights))
     return {"Ci": Ci, "Oi": g["Os"]}
+
+
+# ------------------------------------------------------------------ the picture shaders
+# (seed Figure 1: realbrick, ripplemirror, planks, bowlingpin).  Their light
+# loops are `illuminance(P)`: every non-ambient light, no cone.
+
+def _lights_all(lights):
+    """(Cl, Ln) of every non-ambient light (``illuminance(P)``)."""
+    for li in lights:
+        if not li["ambient"]:
+            yield li["Cl"], normalize(-li["L"])
+
+
+def lookup(image, s, t):
+    """Nearest texel with repeat wrap (sim.isa.TextureLookup): row floor(t h)
+    mod h, column floor(s w) mod w."""
+    img = np.asarray(image, float)
+    th, tw = img.shape[:2]
+    return img[np.floor(t * th).astype(int) % th, np.floor(s * tw).astype(int) % tw]
+
+
+_V_INFINITE = np.array([0.0, 0.0, 1.0])
+
+
+def _blinn(Nf, Ln, power):
+    """max(0, Nf.H)^power, H = normalize(Ln + (0, 0, 1))."""
+    return np.maximum(0.0, dot(Nf, normalize(Ln + _V_INFINITE))) ** power
+
+
+def surface_realbrick(params, g, lights, noise=None):
+    """s, t, width, height, mortar are unsigned fixed<16,16>: exact for the
+    scene's s, t and sizes that are multiples of 2**-16 (the test's); the
+    brick's row and column are floors (fixed<8,0> stores round down), and
+    the half-brick offset wraps modulo 1 (a store into unsigned fixed<16,16>),
+    which moves the column but not the brick coordinates when 1 is a whole
+    number of bricks."""
+    p = _p({"width": 0.0625, "height": 0.03125, "mortar": 0.003,
+            "brick_color": (0.6, 0.15, 0.1), "mortar_color": (0.7, 0.7, 0.65), "Ka": 0.5,
+            "Kd": 0.9, "groove": 0.6, "grain": 0.25, "swirl": 0.35, "variation": 0.35}, params)
+    if noise is None:
+        raise NotImplementedError("realbrick's oracle needs a noise reference (noise=...)")
+    s, t = g["s"], g["t"]
+    n = len(s)
+    row = np.floor(t / p["height"])
+    ss = mod(np.where(mod(row, 2) == 0, s + p["width"] / 2, s), 1.0)
+    column = np.floor(ss / p["width"])
+    ss = mod(ss, p["width"])
+    tt = mod(t, p["height"])
+    tone = 1 + p["variation"] * (noise(column * 13 + row * 7 + 0.5) - 0.5)
+    swirls = p["swirl"] * (noise(s * 24, t * 24) - 0.5)
+    grains = 1 + p["grain"] * (noise(s * 400, t * 400) - 0.5)
+    color = col(p["brick_color"], n) * (tone + swirls)[:, None]
+    in_s, in_t = ss < p["mortar"], tt < p["mortar"]
+    color = np.where((in_s | in_t)[:, None], col(p["mortar_color"], n), color)
+    slope_s = np.where(in_s, p["groove"] * (2 * ss / p["mortar"] - 1), 0.0)
+    slope_t = np.where(in_t, p["groove"] * (2 * tt / p["mortar"] - 1), 0.0)
+    color = color * grains[:, None]
+    Nf = normalize(normalize(g["N"]) - slope_s[:, None] * normalize(g["dPdu"])
+                   - slope_t[:, None] * normalize(g["dPdv"]))
+    dsum = np.zeros((n, 3))
+    for Cl, Ln in _lights_all(lights):
+        dsum += Cl * np.maximum(0.0, dot(Nf, Ln))[:, None]
+    Ci = color * (p["Ka"] * ambient(lights, n) + p["Kd"] * dsum)
+    return {"Ci": Ci, "Oi": np.ones((n, 3))}
+
+
+def surface_ripplemirror(params, g, lights, textures=None):
+    p = _p({"Kr": 0.9, "Ks": 0.8, "drop1_s": 0.35, "drop1_t": 0.6, "drop2_s": 0.7,
+            "drop2_t": 0.3, "frequency": 80.0, "amplitude": 0.0006, "damping": 5.0,
+            "phase": 0.0, "envmap": "", "tint": (0.9, 0.93, 0.97)}, params)
+    s, t = g["s"], g["t"]
+    n = len(s)
+    slope_s = slope_t = 0.0
+    for cs, ct in ((p["drop1_s"], p["drop1_t"]), (p["drop2_s"], p["drop2_t"])):
+        ds, dt = s - cs, t - ct
+        r = np.sqrt(ds * ds + dt * dt) + 0.001
+        k = (p["amplitude"] * p["frequency"] * np.cos(p["frequency"] * r - p["phase"])
+             / (r * (1 + p["damping"] * r)))
+        slope_s, slope_t = slope_s + k * ds, slope_t + k * dt
+    Nr = normalize(normalize(g["N"]) - slope_s[:, None] * normalize(g["dPdu"])
+                   - slope_t[:, None] * normalize(g["dPdv"]))
+    In = normalize(g["I"])
+    R = In - 2 * dot(In, Nr)[:, None] * Nr
+    m = 0.5 / np.sqrt(R[:, 0] ** 2 + R[:, 1] ** 2 + (R[:, 2] + 1) ** 2)
+    reflected = lookup(textures[p["envmap"]], R[:, 0] * m + 0.5, R[:, 1] * m + 0.5)
+    spec = np.zeros((n, 3))
+    for Cl, Ln in _lights_all(lights):
+        spec += Cl * _blinn(Nr, Ln, 64)[:, None]
+    Ci = p["Kr"] * col(p["tint"], n) * reflected + p["Ks"] * spec
+    return {"Ci": Ci, "Oi": np.ones((n, 3))}
+
+
+def _lit_plastic(p, g, lights, base, power):
+    """Ka ambient() base + the light loop of planks and bowlingpin: where
+    Nf.Ln > 0, Cl (Kd (Nf.Ln) base + Ks max(0, Nf.H)^power)."""
+    Nf = normalize(g["N"])
+    n = len(Nf)
+    lit = np.zeros((n, 3))
+    for Cl, Ln in _lights_all(lights):
+        d = dot(Nf, Ln)
+        term = Cl * (p["Kd"] * d[:, None] * base + p["Ks"] * _blinn(Nf, Ln, power)[:, None])
+        lit += np.where((d > 0)[:, None], term, 0.0)
+    return {"Ci": p["Ka"] * ambient(lights, n) * base + lit, "Oi": np.ones((n, 3))}
+
+
+def surface_planks(params, g, lights, textures=None):
+    p = _p({"Ka": 0.5, "Kd": 0.8, "Ks": 0.25, "plank_width": 0.1, "plank_length": 0.8,
+            "gap": 0.004, "wood_width": 0.5, "woodmap": "", "gap_color": (0.08, 0.05, 0.03)},
+           params)
+    s, t = g["s"], g["t"]
+    n = len(s)
+    column = np.floor(s * (1 / p["plank_width"]))
+    ss = s - column * p["plank_width"]
+    tt = t + column * (0.37 * p["plank_length"])
+    row = np.floor(tt * (1 / p["plank_length"]))
+    tt = tt - row * p["plank_length"]
+    ws = (ss + column * 0.13 + row * 0.29) * (1 / p["wood_width"])
+    wt = (tt + column * 0.61 + row * 0.17) * (1 / p["plank_length"])
+    base = lookup(textures[p["woodmap"]], ws, wt)
+    base = np.where(((ss < p["gap"]) | (tt < p["gap"]))[:, None], col(p["gap_color"], n), base)
+    return _lit_plastic(p, g, lights, base, 16)
+
+
+def surface_bowlingpin(params, g, lights, textures=None):
+    p = _p({"Ka": 0.35, "Kd": 0.75, "Ks": 0.5, "pin_color": (0.95, 0.93, 0.88),
+            "decal_t0": 0.55, "decal_t1": 0.8, "decal": "", "decal_mask": ""}, params)
+    s, t = g["s"], g["t"]
+    n = len(s)
+    dt = (t - p["decal_t0"]) * (1 / (p["decal_t1"] - p["decal_t0"]))
+    a = lookup(textures[p["decal_mask"]], s, dt)
+    a = np.where((dt < 0) | (dt >= 1), 0.0, a)
+    base = mix(col(p["pin_color"], n), lookup(textures[p["decal"]], s, dt), a)
+    return _lit_plastic(p, g, lights, base, 32)
 
 
 # ------------------------------------------------------------------ OpenGL (three light colours)

@@ -91,7 +91,7 @@ SURFACES = {  # name -> (oracle keyword arguments, perturbation for `ambiguous`)
 def _check(name, params=None, lights=S.LIGHTS, delta=2e-5, **kw):
     if kw.pop("noise", False):
         kw["noise"] = _noise_reference()
-    res, region, g = shade(name, params, lights)
+    res, region, g = shade(name, params, lights, textures=kw.get("textures"))
     oracle = O.SURFACES[name]
     want = oracle(params or {}, g, O.evaluate_lights(lights, g["P"]), **kw)
     skip = O.ambiguous(oracle, params or {}, g, lights, delta=delta, **kw)
@@ -111,10 +111,37 @@ def test_corpus_surface_matches_oracle(name):
     _check(name, delta=delta, **dict(kw))
 
 
+#: The picture shaders (seed Figure 1; scenes/*.py), with uniform values that
+#: reach their branches on this scene and images in texture memory.
+_RNG = np.random.default_rng(5)
+PICTURE_TEXTURES = {"rgb": _RNG.uniform(0.2, 1.0, (8, 8, 3)),
+                    "mask": (_RNG.uniform(size=(8, 8)) < 0.5).astype(float)}
+PICTURES = {
+    # sizes exact in unsigned fixed<16,16>; s = 1/64 mod 1/4 falls in the mortar
+    # (name: uniform values, oracle keyword arguments, perturbation for `ambiguous`)
+    "realbrick": ({"width": 0.25, "height": 0.125, "mortar": 0.0234375}, {"noise": True}, 1e-7),
+    "ripplemirror": ({"envmap": "rgb", "amplitude": 0.004}, {"textures": PICTURE_TEXTURES},
+                     1e-7),
+    "planks": ({"woodmap": "rgb", "plank_width": 0.3, "plank_length": 0.45, "gap": 0.02},
+               {"textures": PICTURE_TEXTURES}, 2e-5),
+    "bowlingpin": ({"decal": "rgb", "decal_mask": "mask", "decal_t0": 0.3, "decal_t1": 0.7},
+                   {"textures": PICTURE_TEXTURES}, 2e-5),
+}
+
+
+@pytest.mark.parametrize("name", sorted(PICTURES))
+def test_picture_shader_matches_oracle(name):
+    params, kw, delta = PICTURES[name]
+    _check(name, params, delta=delta, **dict(kw))
+    if name == "realbrick":        # the mortar (and its groove) is in the picture
+        g = S.surface_inputs()
+        assert ((g["s"] % 0.25) < 0.0234375).any()
+
+
 def test_every_corpus_shader_is_covered():
     names = {p.stem for p in CORPUS.glob("*.pf")}
     lights = set(O.LIGHT_FNS)
-    assert names == set(SURFACES) | lights | {"mandelbrot_fixed", "opengl"}
+    assert names == set(SURFACES) | set(PICTURES) | lights | {"mandelbrot_fixed", "opengl"}
 
 
 #: The OpenGL shader runs with OpenGL lights (three colours): a directional
