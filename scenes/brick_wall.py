@@ -1,25 +1,41 @@
-"""A brick wall: one quad of brick.pf (seed Figure 3) lit by an ambient light and a
-point light, seen at a slight angle.
+"""Two brick walls: the two instances of seed Figure 5 -- fat red bricks and thin
+yellow bricks -- of one shading function, realbrick.pf (the brick of seed
+Figure 1a), with different bound values for the width, height, mortar and
+colours of the bricks (seed 4.3: glNewShaderEXT / glBoundMaterialEXT /
+glEndShaderEXT).  Lit by scenes.lighting's ambient and distant light; the
+walls turn a little toward the viewer.
 
 A scene file is a short Python program using sim.gl on the current context:
-``pfman render scenes/brick_wall.py -o wall.png [--size 640x512]`` makes the
-context (size, samples, nodes), runs this file, calls glFinish and saves the
-frame.  Run on its own (``python scenes/brick_wall.py``) it makes a 640x512
-context itself and writes brick_wall.png.
+``pfman render scenes/brick_wall.py -o wall.png [--size 1280x1024]
+[--variant fast]`` makes the context (size, samples, nodes), runs this file,
+calls glFinish and saves the frame.  Run on its own (``python
+scenes/brick_wall.py``) it makes a 640x512 context itself and writes
+brick_wall.png.
 """
 from sim.gl import *
+from scenes.lighting import ambient_and_sun
 
 if __name__ == "__main__":
-    Context(640, 512)
+    Context(640, 512, variant="fast")
 width, height = glGetIntegerv(GL_VIEWPORT)[2:]
 
-glLoadExtensionCodeEXT("brick.pf")
-glLoadExtensionCodeEXT("ambientlight.pf")
-glLoadExtensionCodeEXT("pointlight.pf")
-brick = glNewShaderEXT("brick")
+glLoadExtensionCodeEXT("realbrick.pf")
+fat_red = glNewShaderEXT("realbrick")
+glBoundMaterialEXT(GL_FRONT, "width", 0.25)
+glBoundMaterialEXT(GL_FRONT, "height", 0.125)
+glBoundMaterialEXT(GL_FRONT, "mortar", 0.012)
+glBoundMaterialEXT(GL_FRONT, "brick_color", (0.62, 0.16, 0.09))
+glEndShaderEXT()
+thin_yellow = glNewShaderEXT("realbrick")
+glBoundMaterialEXT(GL_FRONT, "width", 0.125)
+glBoundMaterialEXT(GL_FRONT, "height", 0.0416)
+glBoundMaterialEXT(GL_FRONT, "mortar", 0.004)
+glBoundMaterialEXT(GL_FRONT, "brick_color", (0.86, 0.7, 0.34))
+glBoundMaterialEXT(GL_FRONT, "mortar_color", (0.55, 0.53, 0.5))
+glBoundMaterialEXT(GL_FRONT, "swirl", 0.2)
 glEndShaderEXT()
 
-glClearColor(0.05, 0.05, 0.1, 1)
+glClearColor(0.06, 0.06, 0.09, 1)
 glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
 glEnable(GL_DEPTH_TEST)
 glMatrixMode(GL_PROJECTION)
@@ -27,28 +43,21 @@ glLoadIdentity()
 gluPerspective(40, width / height, 0.5, 20)
 glMatrixMode(GL_MODELVIEW)
 glLoadIdentity()
-gluLookAt(0.9, 0.3, 4.2, 0, 0, 0, 0, 1, 0)
+gluLookAt(0, 0.2, 5.4, 0, 0, 0, 0, 1, 0)
+ambient_and_sun(direction=(-0.4, 0.7, 0.8))
 
-ambient = glNewLightEXT("ambientlight")
-glLightfv(ambient, "intensity", 0.2)
-glEnable(ambient)
-lamp = glNewLightEXT("pointlight")
-glLightfv(lamp, "intensity", 6.0)
-glLightfv(lamp, "from", (-1.0, 1.5, 2.0))          # world coordinates, as GL_POSITION
-glEnable(lamp)
-
-glShaderEXT(brick)
-glNormal3f(0, 0, 1)
-glBegin(GL_QUADS)                                   # 4 x 2.4 units; s, t in brick units
-glTexCoord2f(0, 0)
-glVertex3f(-2.0, -1.2, 0)
-glTexCoord2f(2.0, 0)
-glVertex3f(2.0, -1.2, 0)
-glTexCoord2f(2.0, 1.2)
-glVertex3f(2.0, 1.2, 0)
-glTexCoord2f(0, 1.2)
-glVertex3f(-2.0, 1.2, 0)
-glEnd()
+for shader, x, turn in ((fat_red, -1.12, 16.0), (thin_yellow, 1.12, -16.0)):
+    glPushMatrix()
+    glTranslatef(x, 0, 0)
+    glRotatef(turn, 0, 1, 0)
+    glShaderEXT(shader)
+    glNormal3f(0, 0, 1)
+    glBegin(GL_QUADS)                   # 2 x 2 units; s, t over [0, 1)
+    for s, t in ((0, 0), (1, 0), (1, 1), (0, 1)):
+        glTexCoord2f(s, t)
+        glVertex3f(2 * s - 1, 2 * t - 1, 0)
+    glEnd()
+    glPopMatrix()
 
 if __name__ == "__main__":
     frame = glFinish()
