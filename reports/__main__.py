@@ -18,18 +18,9 @@ import json
 import sys
 from pathlib import Path
 
-#: report name -> module under ``reports`` with ``report() -> dict`` and
-#: ``markdown(dict) -> str`` (and optionally ``write(out_dir, dict)`` for
-#: images).  Optional modules that are not present yet are skipped by "all".
-REPORTS = {
-    "table2": "table2",
-    "table3": "table3",
-    "precision": "precision",
-    "table1": "table1",
-    "table4": "table4",
-    "mandelbrot": "mandelbrot_report",
-    "noise": "noise_image",
-}
+#: report name -> module (reports.REPORTS).  Optional modules that are not
+#: present yet are skipped by "all".
+from . import REPORTS  # noqa: E402
 
 
 def _load(name: str):

@@ -1,37 +1,43 @@
-"""Figure 4: a Mandelbrot shader in fixed point beside binary32 floating point.
+"""Figure 4, quantified: the compiled float and fixed Mandelbrot shaders on the machine, zoomed.
 
-The paper (section on fixed point): "a Mandelbrot fractal shader has an
-insatiable appetite for precision, but only over the range [-2,2] ... it
-makes much more sense to use a fixed-point format instead of a 32 bit
-floating-point format: the floating-point format wastes one of the four
-bytes for an exponent that is hardly used."
+The paper (seed 3.1): "a Mandelbrot fractal shader has an insatiable appetite
+for precision, but only over the range [-2,2] ... it makes much more sense to
+use a fixed-point format instead of a 32 bit floating-point format: the
+floating-point format wastes one of the four bytes for an exponent that is
+hardly used."
 
-We run the same escape-time iteration ``z <- z^2 + c`` (``z_0 = 0``) on one
-PixelFlow region (128x64 pixels) three ways:
+The sweep: scenes/mandelbrot.py rendered on the simulated machine at 256x64
+-- mandelbrot_float.pf in one 128x64 region, mandelbrot_fixed.pf in the
+other, the same window -- at ``WIDTHS`` (4 down to 1e-8, two per decade)
+around ``scenes.figure4.CENTER``, a boundary point with no interior near it,
+``ITERATIONS`` iterations.  Each pixel's escape count is read back exactly
+from the kept binary32 sample colours (Ci.r = count / iterations).  Per depth:
+the share of pixels whose count differs from the float64 reference, for the
+two shaders (binary32, fixed<32,29>) and, for contrast, library runs (the
+same iteration in ``fixedfloat`` directly) in binary16, bfloat16 and
+fixed<16,13>; the depth from which fixed<32,29> beats binary32 at every
+deeper depth (``crossover``); the plot; image strips at three depths; the
+shaders' cycles per region.
 
-* ``float64``  numpy, the reference;
-* ``binary32`` the library's ``Float`` (``FLOAT32``, round to nearest even);
-* ``fixed``    the library's ``Fixed`` ``fixed<32,29>`` (range [-4,4),
-  resolution 2^-29 ~ 1.9e-9).  Products and sums grow as the library's format
-  rules say (``fixed<32,29>*fixed<32,29> -> fixed<64,58>``; sums past 64 bits
-  drop low bits, truncating); each new ``z`` component is cast back to
-  ``fixed<32,29>`` with rounding "down" and overflow "saturate".  Saturation
-  matters only for the step on which ``z`` leaves the disc ``|z| <= 2``:
-  ``|z^2 + c|`` may then reach beyond 4, where wrapping would fold it back to
-  a small value that has not escaped; saturated at +-4 it escapes on the next
-  test exactly as the true value does.
+The iteration, everywhere (the shaders' order of operations): z = 0, then
+while |z|^2 <= 4, up to ``iterations`` times: count += 1, zr2 = zr*zr,
+zi2 = zi*zi, p = zr*zi, zi = p + p + ci, zr = zr2 - zi2 + cr.
 
-Per pixel we record the escape count: the first ``n`` with ``|z_n|^2 > 4``
-(``iterations`` if none up to there).  Escaped pixels are frozen (only the
-still-active pixels are iterated).  The reported numbers are the shares of
-pixels whose count differs from float64's.
+* ``float64``: numpy float64 (IEEE, elementwise: deterministic), pixel c on
+  the exact grid ``grid``: the reference.
+* float formats (binary32, binary16, bfloat16): ``fixedfloat.Float``, round to
+  nearest even, c rounded once from float64.
+* fixed formats: ``fixedfloat.Fixed``: z in ``fmt``; squares and product in
+  ``wide`` (truncated); each new z clamped into ``fmt``'s range and stored
+  rounding down -- what mandelbrot_fixed.pf does with fixed<32,29> and
+  fixed<48,42>; fixed<16,13> uses fixed<32,26> (exact products).  c is
+  rounded half-even from float64.
 
-The default window is ``DEFAULT_SPAN`` wide (pixel spacing ~1.6e-8) around a
-boundary point in the "seahorse valley": the spacing is well above fixed's
-2^-29 but below binary32's ulp near |c| ~ 0.75 (2^-24 ~ 6e-8), so binary32
-cannot even represent ``c`` for neighbouring pixels, let alone iterate them.
+The machine's shaders form c themselves: the float shader as
+center + zoom (2s - 1) in binary32 (the centre rounded to binary32), the fixed
+shader with the offset in binary32 and the centre added in fixed point.
+``compute`` runs the library formats at any window (and the tests).
 """
-
 from __future__ import annotations
 
 import time
@@ -42,12 +48,21 @@ import numpy as np
 import fixedfloat as ff
 
 FIXED = ff.FixedFormat(32, 29)
+FIXED_WIDE = ff.FixedFormat(48, 42)
+FIXED16 = ff.FixedFormat(16, 13)
+FIXED16_WIDE = ff.FixedFormat(32, 26)
 WIDTH, HEIGHT = 128, 64                     # one PixelFlow region
-DEFAULT_CENTER = (-0.743643887, 0.131825904)
-DEFAULT_SPAN = 2e-6                         # window width (height = span * H / W)
-DEFAULT_ITERATIONS = 500                    # at 200 every pixel of this window stays inside
 
-KINDS = ("float64", "binary32", "fixed")
+#: the zoom sequence: window widths, two per decade, 4 down to 1e-8 (decimal
+#: literals: the same numbers everywhere)
+WIDTHS = (4.0, 1.0, 0.3, 0.1, 0.03, 0.01, 0.003, 0.001, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6,
+          3e-7, 1e-7, 3e-8, 1e-8)
+ITERATIONS = 200
+STRIP_WIDTHS = (0.01, 3e-5, 1e-7)
+#: the formats of the sweep: name -> (source, how it is run)
+MACHINE = ("binary32", "fixed<32,29>")
+LIBRARY = ("binary16", "bfloat16", "fixed<16,13>")
+KINDS = ("float64", "binary32", "fixed")       # compute()'s library runs
 
 
 def grid(width: int, height: int, center, span: float) -> tuple[np.ndarray, np.ndarray]:
@@ -59,131 +74,235 @@ def grid(width: int, height: int, center, span: float) -> tuple[np.ndarray, np.n
     return np.meshgrid(xs, ys)
 
 
-def _escape(cr, ci, iterations: int, step, mag2, four) -> np.ndarray:
-    """Generic escape-time loop on flat arrays of any number type.
-
-    ``step(zr, zi, cr, ci) -> (zr', zi')`` and ``mag2(zr, zi) -> |z|^2``
-    work on whatever the number type is; ``four`` is compared against."""
+def _escape(cr, ci, iterations: int, squares, update, inside) -> np.ndarray:
+    """The iteration (module doc) on flat arrays of any number type, escaped
+    pixels frozen: ``squares(zr, zi) -> (zr2, zi2, p)``, ``update(zr2, zi2, p,
+    cr, ci) -> (zr, zi)``, ``inside(zr2, zi2) -> bool array`` (|z|^2 <= 4)."""
     n = cr.shape[0]
     counts = np.zeros(n, dtype=np.int64)
     active = np.arange(n)
-    zr, zi = cr, ci                                    # z_1 = c (z_0 = 0)
-    counts[:] = 1
-    for _ in range(iterations - 1):
-        keep = ~(mag2(zr, zi) > four)                  # still inside |z| <= 2
+    zr = zi = None
+    for k in range(iterations):
+        if k == 0:                                     # z_0 = 0 is inside: z_1 = c
+            counts[:] = 1
+            zr, zi = cr, ci
+            continue
+        zr2, zi2, p = squares(zr, zi)
+        keep = np.asarray(inside(zr2, zi2))
         active = active[keep]
         if active.size == 0:
             break
-        zr, zi, cr, ci = zr[keep], zi[keep], cr[keep], ci[keep]
+        zr2, zi2, p, cr, ci = zr2[keep], zi2[keep], p[keep], cr[keep], ci[keep]
         counts[active] += 1
-        zr, zi = step(zr, zi, cr, ci)
+        zr, zi = update(zr2, zi2, p, cr, ci)
     return counts
 
 
 def escape_float64(cr: np.ndarray, ci: np.ndarray, iterations: int) -> np.ndarray:
-    def step(zr, zi, cr, ci):
-        return zr * zr - zi * zi + cr, zr * zi * 2.0 + ci
-    return _escape(cr.reshape(-1), ci.reshape(-1), iterations, step,
-                   lambda zr, zi: zr * zr + zi * zi, 4.0).reshape(cr.shape)
+    return _escape(cr.reshape(-1), ci.reshape(-1), iterations,
+                   lambda zr, zi: (zr * zr, zi * zi, zr * zi),
+                   lambda zr2, zi2, p, cr, ci: (zr2 - zi2 + cr, p + p + ci),
+                   lambda zr2, zi2: zr2 + zi2 <= 4.0).reshape(cr.shape)
 
 
-def escape_binary32(cr: np.ndarray, ci: np.ndarray, iterations: int) -> np.ndarray:
-    fr = ff.Float.from_float(cr.reshape(-1), ff.FLOAT32)
-    fi = ff.Float.from_float(ci.reshape(-1), ff.FLOAT32)
-    two = ff.Float.from_float(2.0, ff.FLOAT32)
+def escape_float(cr: np.ndarray, ci: np.ndarray, iterations: int,
+                 fmt: ff.FloatFormat = ff.FLOAT32) -> np.ndarray:
+    """The iteration in an emulated IEEE format (round to nearest even)."""
+    four = ff.Float.from_float(4.0, fmt)
+    return _escape(ff.Float.from_float(cr.reshape(-1), fmt), ff.Float.from_float(ci.reshape(-1), fmt),
+                   iterations, lambda zr, zi: (zr * zr, zi * zi, zr * zi),
+                   lambda zr2, zi2, p, cr, ci: (zr2 - zi2 + cr, p + p + ci),
+                   lambda zr2, zi2: zr2 + zi2 <= four).reshape(cr.shape)
 
-    def step(zr, zi, cr, ci):
-        return zr * zr - zi * zi + cr, zr * zi * two + ci
-    return _escape(fr, fi, iterations, step, lambda zr, zi: zr * zr + zi * zi,
-                   ff.Float.from_float(4.0, ff.FLOAT32)).reshape(cr.shape)
+
+escape_binary32 = escape_float
 
 
 def escape_fixed(cr: np.ndarray, ci: np.ndarray, iterations: int,
-                 fmt: ff.FixedFormat = FIXED) -> np.ndarray:
-    xr = ff.Fixed.from_float(cr.reshape(-1), fmt, rounding="half_even")
-    xi = ff.Fixed.from_float(ci.reshape(-1), fmt, rounding="half_even")
+                 fmt: ff.FixedFormat = FIXED, wide: ff.FixedFormat = FIXED_WIDE) -> np.ndarray:
+    """The iteration in fixed point as mandelbrot_fixed.pf does it (module doc)."""
+    def store(x):                       # clamp into fmt's range, then round down
+        return x.cast(fmt, rounding="down", overflow="saturate")
 
-    def step(zr, zi, cr, ci):
-        re = zr * zr - zi * zi + cr                    # fixed<64,56>
-        p = zr * zi                                    # fixed<64,58>
-        im = p + p + ci                                # fixed<64,56>
-        return (re.cast(fmt, rounding="down", overflow="saturate"),
-                im.cast(fmt, rounding="down", overflow="saturate"))
-    return _escape(xr, xi, iterations, step, lambda zr, zi: zr * zr + zi * zi,
-                   4).reshape(cr.shape)
+    def squares(zr, zi):
+        return tuple(x.cast(wide, rounding="down") for x in (zr * zr, zi * zi, zr * zi))
+
+    def update(zr2, zi2, p, cr, ci):
+        return store(zr2 - zi2 + cr), store(p + p + ci)
+    return _escape(ff.Fixed.from_float(cr.reshape(-1), fmt, rounding="half_even"),
+                   ff.Fixed.from_float(ci.reshape(-1), fmt, rounding="half_even"),
+                   iterations, squares, update,
+                   lambda zr2, zi2: ~((zr2 + zi2) > 4)).reshape(cr.shape)
 
 
-def compute(width: int = WIDTH, height: int = HEIGHT, center=DEFAULT_CENTER,
-            span: float = DEFAULT_SPAN, iterations: int = DEFAULT_ITERATIONS) -> dict:
-    """Escape counts (int arrays, ``(height, width)``) for the three number
-    types, the mismatch shares against float64, and the seconds each took."""
+def library_counts(name: str, cr, ci, iterations: int) -> np.ndarray:
+    """A format of the sweep run in the library (``LIBRARY`` and the two machine ones)."""
+    if name == "float64":
+        return escape_float64(cr, ci, iterations)
+    floats = {"binary32": ff.FLOAT32, "binary16": ff.FLOAT16, "bfloat16": ff.BFLOAT16}
+    if name in floats:
+        return escape_float(cr, ci, iterations, floats[name])
+    fixed = {"fixed<32,29>": (FIXED, FIXED_WIDE), "fixed<16,13>": (FIXED16, FIXED16_WIDE)}
+    return escape_fixed(cr, ci, iterations, *fixed[name])
+
+
+def compute(width: int = WIDTH, height: int = HEIGHT, center=None, span: float = 1e-5,
+            iterations: int = 200) -> dict:
+    """Library escape counts (``(height, width)`` int arrays) for float64,
+    binary32 and fixed<32,29> at one window, the mismatch shares against
+    float64 (exact counts, and counts off by more than 5%) and the seconds
+    each took."""
+    from scenes.figure4 import CENTER
+    center = CENTER if center is None else center
     cr, ci = grid(width, height, center, span)
     counts, seconds = {}, {}
-    for kind, fn in (("float64", escape_float64), ("binary32", escape_binary32),
-                     ("fixed", escape_fixed)):
+    for kind, name in zip(KINDS, ("float64", "binary32", "fixed<32,29>")):
         t = time.perf_counter()
-        counts[kind] = fn(cr, ci, iterations)
+        counts[kind] = library_counts(name, cr, ci, iterations)
         seconds[kind] = time.perf_counter() - t
     ref = counts["float64"]
-    mismatch = {k: float(np.mean(counts[k] != ref)) for k in KINDS}
-    # a looser measure: counts off by more than 5% of float64's
-    mismatch_5pct = {k: float(np.mean(np.abs(counts[k] - ref) > 0.05 * ref)) for k in KINDS}
     return {"width": width, "height": height, "center": [float(center[0]), float(center[1])],
             "span": float(span), "iterations": int(iterations), "counts": counts,
-            "mismatch": mismatch,
-            "mismatch_5pct": mismatch_5pct, "seconds": seconds}
+            "mismatch": {k: float(np.mean(counts[k] != ref)) for k in KINDS},
+            "mismatch_5pct": {k: float(np.mean(np.abs(counts[k] - ref) > 0.05 * ref))
+                              for k in KINDS},
+            "seconds": seconds}
+
+
+# ---------------------------------------------------------------- the sweep on the machine
+
+def machine_counts(width: float, iterations: int | None = None, center=None) -> dict:
+    """The two shaders' escape counts at one depth, read back from the
+    machine's frame (reports.pictures), and each region's cycles."""
+    from scenes.figure4 import CENTER
+    from . import pictures
+    center = CENTER if center is None else center
+    iterations = ITERATIONS if iterations is None else iterations
+    f = pictures.frame("mandelbrot", 2 * WIDTH, HEIGHT, 1, CENTER=tuple(center), WIDTH=width,
+                       ITERATIONS=iterations, keep_samples=True)
+    counts = np.rint(f.samples[:, :, 0].astype(np.float64) * iterations).astype(np.int64)
+    by_name = {f.instances[r.shader_ids[0]]: r.cycles for r in f.regions}
+    return {"binary32": counts[:, :WIDTH], "fixed<32,29>": counts[:, WIDTH:],
+            "cycles": {"binary32": by_name["mandelbrot_float"],
+                       "fixed<32,29>": by_name["mandelbrot_fixed"]}}
+
+
+def crossover(depths: list):
+    """The first width from which fixed<32,29> mismatches on fewer pixels than
+    binary32 at that depth and every deeper one (None if it never does)."""
+    for k, d in enumerate(depths):
+        if all(e["mismatch"]["fixed<32,29>"] < e["mismatch"]["binary32"] for e in depths[k:]):
+            return d["width"]
+    return None
+
+
+def sweep(widths=None, iterations: int | None = None, center=None) -> tuple:
+    """(per-depth results, counts per depth for the strips, cycles, seconds);
+    defaults ``WIDTHS``, ``ITERATIONS``, scenes.figure4.CENTER."""
+    from scenes.figure4 import CENTER
+    center = CENTER if center is None else center
+    widths = WIDTHS if widths is None else widths
+    iterations = ITERATIONS if iterations is None else iterations
+    depths, counts, cycles, seconds = [], {}, {}, {"machine_s": 0.0, "library_s": 0.0}
+    for w in widths:
+        t0 = time.perf_counter()
+        got = machine_counts(w, iterations, center)
+        t1 = time.perf_counter()
+        cr, ci = grid(WIDTH, HEIGHT, center, w)
+        ref = escape_float64(cr, ci, iterations)
+        for name in LIBRARY:
+            got[name] = library_counts(name, cr, ci, iterations)
+        seconds["machine_s"] += t1 - t0
+        seconds["library_s"] += time.perf_counter() - t1
+        for name, c in got.pop("cycles").items():
+            cycles.setdefault(name, set()).add(c)
+        depths.append({"width": w, "pixel_spacing": w / WIDTH,
+                       "interior": float(np.mean(ref >= iterations)),
+                       "mismatch": {n: float(np.mean(got[n] != ref)) for n in MACHINE + LIBRARY}})
+        counts[w] = {"float64": ref, **got}
+    return depths, counts, cycles, seconds
+
+
+_LAST: dict = {}
 
 
 def report() -> dict:
-    r = compute()
-    step = r["span"] / r["width"]
-    ulp32 = float(np.spacing(np.float32(abs(r["center"][0]))))
-    return {
-        "width": r["width"], "height": r["height"], "center": r["center"], "span": r["span"],
-        "iterations": r["iterations"], "pixel_spacing": step,
-        "fixed_format": str(FIXED), "fixed_resolution": FIXED.ulp,
-        "binary32_ulp_at_center_re": ulp32,
-        "mismatch": r["mismatch"], "mismatch_5pct": r["mismatch_5pct"],
-        "inside_share": {k: float(np.mean(r["counts"][k] >= r["iterations"])) for k in KINDS},
-        "timings": {"seconds": r["seconds"]},
-        "counts": {k: r["counts"][k].tolist() for k in KINDS},
-    }
+    from scenes.figure4 import CENTER
+    from fixedfloat.costs import CLOCK_HZ, cycles_to_us
+    depths, counts, cycles, seconds = sweep()
+    _LAST["counts"] = counts
+    iterations = ITERATIONS
+    for name, c in cycles.items():
+        if len(c) != 1:
+            raise AssertionError(f"{name}: cycles per region differ between depths: {sorted(c)}")
+    per_region = {n: {"cycles": c.pop(), "iterations": iterations} for n, c in cycles.items()}
+    for v in per_region.values():
+        v["us"] = round(cycles_to_us(v["cycles"], CLOCK_HZ), 2)
+        v["cycles_per_iteration"] = round(v["cycles"] / iterations, 1)
+    return {"title": "Figure 4: Mandelbrot in fixed<32,29> versus binary32, zoomed in",
+            "center": [float(CENTER[0]), float(CENTER[1])],
+            "center_numerators_2_29": [int(CENTER[0] * 2 ** 29), int(CENTER[1] * 2 ** 29)],
+            "iterations": iterations, "region": [WIDTH, HEIGHT], "widths": list(WIDTHS),
+            "machine_formats": list(MACHINE), "library_formats": list(LIBRARY),
+            "fixed_resolution": FIXED.ulp, "binary32_ulp_at_center": [
+                float(np.spacing(np.float32(abs(CENTER[0])))),
+                float(np.spacing(np.float32(abs(CENTER[1]))))],
+            "depths": depths, "crossover_width": crossover(depths),
+            "max_interior": max(d["interior"] for d in depths),
+            "cycles_per_region": per_region, "strip_widths": list(STRIP_WIDTHS),
+            "timings": seconds}
 
 
 def markdown(data: dict) -> str:
-    m = data["mismatch"]
     c = data["center"]
-    lines = [
-        "# Figure 4: Mandelbrot in fixed<32,29> versus binary32",
-        "",
-        f"Window: {data['width']}x{data['height']} pixels (one region), centre "
-        f"({c[0]:.9f}, {c[1]:.9f}), width {data['span']:.3g} "
-        f"(pixel spacing {data['pixel_spacing']:.3g}); at most {data['iterations']} iterations "
-        f"of z <- z^2 + c. fixed<32,29> resolution {data['fixed_resolution']:.3g}; binary32 ulp "
-        f"at |Re c| {data['binary32_ulp_at_center_re']:.3g}.",
-        "",
-        "| number type | escape count differs from float64 | differs by > 5% | never escaping |",
-        "|---|---:|---:|---:|",
-    ]
-    for k, label in (("float64", "float64 (reference)"), ("binary32", "binary32 (library Float)"),
-                     ("fixed", f"{data['fixed_format']} (library Fixed)")):
-        lines.append(f"| {label} | {100 * m[k]:.1f}% | "
-                     f"{100 * data['mismatch_5pct'][k]:.1f}% | {100 * data['inside_share'][k]:.1f}% |")
-    lines += [
-        "",
-        f"At this zoom binary32 gets {100 * m['binary32']:.1f}% of the escape counts wrong and "
-        f"fixed<32,29> {100 * m['fixed']:.1f}%: the pixel spacing is below binary32's ulp, so "
-        "neighbouring pixels share one float c and the image breaks into blocks, while the "
-        "32-bit fixed format spends the exponent byte on fraction bits and still resolves it "
-        "(the paper's point: over [-2,2] the exponent is wasted). "
-        "Fixed point is not exact either: near the set's boundary an error of one 2^-29 "
-        "step is amplified by about 2|z| per iteration, so some boundary pixels still "
-        "change their count. "
-        "See mandelbrot.png (float64 | binary32 | fixed<32,29>).",
-        "",
-        "Iteration and conventions: `reports/mandelbrot_report.py`.",
-    ]
-    return "\n".join(lines) + "\n"
+    names = data["machine_formats"] + data["library_formats"]
+    lines = [f"# {data['title']}", "",
+             f"scenes/mandelbrot.py on the simulated machine: mandelbrot_float.pf and "
+             f"mandelbrot_fixed.pf, each in one {data['region'][0]}x{data['region'][1]} region, "
+             f"around c = ({c[0]:.14f}, {c[1]:.14f}) (a Misiurewicz point of the set's boundary, "
+             f"rounded to 2^-29: scenes/figure4.py), {data['iterations']} iterations, window "
+             f"widths from {data['widths'][0]:g} to {data['widths'][-1]:g}.  The share of the "
+             f"region's pixels whose escape count differs from float64's, for the compiled "
+             f"shaders (machine) and, for contrast, the same iteration in the library "
+             f"(fixedfloat) in 16-bit formats.  Interior (never escaping) pixels: at most "
+             f"{100 * data['max_interior']:.1f}% at any depth.  fixed<32,29> steps by "
+             f"{data['fixed_resolution']:.3g}; binary32's ulp at the centre is "
+             f"{data['binary32_ulp_at_center'][0]:.3g} (re) and "
+             f"{data['binary32_ulp_at_center'][1]:.3g} (im).", "",
+             "| width | pixel spacing | interior | " + " | ".join(
+                 f"{n} ({'machine' if n in data['machine_formats'] else 'library'})"
+                 for n in names) + " |",
+             "|---:|---:|---:|" + "---:|" * len(names)]
+    for d in data["depths"]:
+        lines.append(f"| {d['width']:g} | {d['pixel_spacing']:.2g} | "
+                     f"{100 * d['interior']:.1f}% | "
+                     + " | ".join(f"{100 * d['mismatch'][n]:.1f}%" for n in names) + " |")
+    x = data["crossover_width"]
+    lines += ["", "Crossover: " + (
+        f"from width {x:g} on (pixel spacing {x / data['region'][0]:.2g}), fixed<32,29> gets "
+        f"fewer escape counts wrong than binary32 at every depth." if x is not None else
+        "fixed<32,29> never beats binary32 at every deeper depth."), ""]
+    cr = data["cycles_per_region"]
+    lines += ["The speed side (seed 3.1, Table 2): cycles per 128x64 region at "
+              f"{data['iterations']} iterations (the loop is uniform, so every depth costs "
+              "the same):", "",
+              "| shader | cycles per region | us per region | cycles per iteration |",
+              "|---|---:|---:|---:|"]
+    for n, label in (("binary32", "mandelbrot_float.pf"), ("fixed<32,29>", "mandelbrot_fixed.pf")):
+        lines.append(f"| {label} | {cr[n]['cycles']} | {cr[n]['us']:.2f} | "
+                     f"{cr[n]['cycles_per_iteration']} |")
+    ratio = cr["binary32"]["cycles"] / cr["fixed<32,29>"]["cycles"]
+    lines += ["", f"The fixed-point shader is {ratio:.1f}x faster than the float one, and more "
+              "accurate from the crossover on.", "",
+              "![mismatch share against depth](mandelbrot_sweep.png)", "",
+              "![the two shaders at three depths](mandelbrot_strips.png)", "",
+              "Iteration and conventions: `reports/mandelbrot_report.py`.", ""]
+    return "\n".join(lines)
+
+
+def _colour(counts, iterations: int):
+    cnt = np.asarray(counts, dtype=float)
+    return np.where(cnt >= iterations, np.nan, np.log(cnt))
 
 
 def write(out_dir: Path, data: dict) -> None:
@@ -191,23 +310,45 @@ def write(out_dir: Path, data: dict) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    it = data["iterations"]
-    fig, axes = plt.subplots(1, 3, figsize=(15, 3.4))
-    titles = {"float64": "float64 (reference)",
-              "binary32": f"binary32: {100 * data['mismatch']['binary32']:.1f}% differ",
-              "fixed": f"{data['fixed_format']}: {100 * data['mismatch']['fixed']:.1f}% differ"}
-    for ax, k in zip(axes, KINDS):
-        cnt = np.asarray(data["counts"][k], dtype=float)
-        img = np.where(cnt >= it, np.nan, np.log(cnt))    # never escaped: black
-        cmap = plt.get_cmap("magma").with_extremes(bad="black")
-        ax.imshow(img, cmap=cmap, interpolation="nearest",
-                  vmin=np.log(max(1, np.min(cnt))), vmax=np.log(it))
-        ax.set_title(titles[k], fontsize=10)
-        ax.set_xticks([])
-        ax.set_yticks([])
-    c = data["center"]
-    fig.suptitle(f"escape counts, centre ({c[0]:.9f}, {c[1]:.9f}), width {data['span']:.3g}, "
-                 f"{it} iterations", fontsize=10)
+    out_dir = Path(out_dir)
+    names = data["machine_formats"] + data["library_formats"]
+    widths = [d["width"] for d in data["depths"]]
+    fig, ax = plt.subplots(figsize=(8, 4.2))
+    for n in names:
+        style = "-o" if n in data["machine_formats"] else "--."
+        ax.plot(widths, [100 * d["mismatch"][n] for d in data["depths"]], style, label=n,
+                markersize=4)
+    if data["crossover_width"] is not None:
+        ax.axvline(data["crossover_width"], color="grey", linewidth=0.8, linestyle=":")
+    ax.set_xscale("log")
+    ax.invert_xaxis()
+    ax.set_xlabel("window width (deeper to the right)")
+    ax.set_ylabel("pixels whose escape count differs from float64 (%)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(Path(out_dir) / "mandelbrot.png", dpi=100)
+    fig.savefig(out_dir / "mandelbrot_sweep.png", dpi=100)
+    plt.close(fig)
+
+    counts = _LAST.get("counts")
+    if counts is None:
+        return
+    it = data["iterations"]
+    strips = [w for w in data["strip_widths"] if w in counts]
+    fig, axes = plt.subplots(len(strips), 3, figsize=(12, 2.3 * len(strips)), squeeze=False)
+    cmap = plt.get_cmap("magma").with_extremes(bad="black")
+    for row, w in zip(axes, strips):
+        ref = counts[w]["float64"]
+        for ax, (key, title) in zip(row, (("float64", "float64 (reference)"),
+                                          ("binary32", "mandelbrot_float.pf"),
+                                          ("fixed<32,29>", "mandelbrot_fixed.pf"))):
+            c = counts[w][key]
+            ax.imshow(_colour(c, it), cmap=cmap, interpolation="nearest",
+                      vmin=0.0, vmax=float(np.log(it)))
+            wrong = "" if key == "float64" else f": {100 * np.mean(c != ref):.1f}% differ"
+            ax.set_title(f"{title}, width {w:g}{wrong}", fontsize=9)
+            ax.set_xticks([])
+            ax.set_yticks([])
+    fig.tight_layout()
+    fig.savefig(out_dir / "mandelbrot_strips.png", dpi=100)
     plt.close(fig)
