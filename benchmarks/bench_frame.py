@@ -1,4 +1,4 @@
-"""Whole frames on the simulated machine: the brick wall (scenes/brick_wall.py,
+"""Whole frames on the simulated machine: the brick wall (scenes/simple_brick.py,
 brick.pf with an ambient and a point light) at 640x512 and at 1280x1024 with 4
 samples per pixel, on the fast engine with the default process pool (one
 worker per CPU), beside ``bench_brick``'s time for one 128x64 region of the
@@ -26,7 +26,7 @@ import tempfile
 import time
 from pathlib import Path
 
-SCENE = Path(__file__).resolve().parents[1] / "scenes" / "brick_wall.py"
+SCENE = Path(__file__).resolve().parents[1] / "scenes" / "simple_brick.py"
 
 
 def frame_once(width: int, height: int, samples: int, workers=None) -> dict:
@@ -84,7 +84,7 @@ def run() -> dict:
     cmd = [command_once("640x512", 1) for _ in range(2)]
     big = frame_once(1280, 1024, 4)
     return {
-        "scene": "scenes/brick_wall.py", "engine": "fast", "workers": os.cpu_count(),
+        "scene": "scenes/simple_brick.py", "engine": "fast", "workers": os.cpu_count(),
         "bench_brick_region_ms": round(per_region_ms, 2),
         "bench_brick_region_mean_ms": round(mean_ms, 2),
         "640x512": {

@@ -187,6 +187,16 @@ def machine_counts(width: float, iterations: int | None = None, center=None) -> 
                        "fixed<32,29>": by_name["mandelbrot_fixed"]}}
 
 
+#: the error share at which ``first_width_over`` reads off each format's depth
+OVER = 0.1
+
+
+def first_width_over(depths: list, name: str, share: float = OVER):
+    """The shallowest width at which format ``name`` gets at least ``share`` of
+    the escape counts wrong (None if it never does)."""
+    return next((d["width"] for d in depths if d["mismatch"][name] >= share), None)
+
+
 def crossover(depths: list):
     """The first width from which fixed<32,29> mismatches on fewer pixels than
     binary32 at that depth and every deeper one (None if it never does)."""
@@ -248,6 +258,8 @@ def report() -> dict:
                 float(np.spacing(np.float32(abs(CENTER[0])))),
                 float(np.spacing(np.float32(abs(CENTER[1]))))],
             "depths": depths, "crossover_width": crossover(depths),
+            "over_share": OVER,
+            "first_width_over": {n: first_width_over(depths, n) for n in MACHINE + LIBRARY},
             "max_interior": max(d["interior"] for d in depths),
             "cycles_per_region": per_region, "strip_widths": list(STRIP_WIDTHS),
             "timings": seconds}
@@ -276,12 +288,32 @@ def markdown(data: dict) -> str:
     for d in data["depths"]:
         lines.append(f"| {d['width']:g} | {d['pixel_spacing']:.2g} | "
                      f"{100 * d['interior']:.1f}% | "
-                     + " | ".join(f"{100 * d['mismatch'][n]:.1f}%" for n in names) + " |")
+                     + " | ".join(f"{100 * d['mismatch'][n]:.2f}%" for n in names) + " |")
+    over = data["first_width_over"]
+    lines.append("| first width with " + f"{100 * data['over_share']:.0f}% wrong | | | "
+                 + " | ".join("-" if over[n] is None else f"{over[n]:g}" for n in names) + " |")
     x = data["crossover_width"]
-    lines += ["", "Crossover: " + (
-        f"from width {x:g} on (pixel spacing {x / data['region'][0]:.2g}), fixed<32,29> gets "
-        f"fewer escape counts wrong than binary32 at every depth." if x is not None else
-        "fixed<32,29> never beats binary32 at every deeper depth."), ""]
+    first = data["depths"][0]
+    if x is None:
+        verdict = "fixed<32,29> does not stay ahead of binary32 at every deeper depth."
+    elif x == first["width"]:
+        verdict = (f"fixed<32,29> gets fewer escape counts wrong than binary32 at every depth of "
+                   f"the sweep, so it beats binary32 from the shallowest one on (width {x:g}: "
+                   f"{100 * first['mismatch']['binary32']:.2f}% against "
+                   f"{100 * first['mismatch']['fixed<32,29>']:.2f}%).  Near the boundary the "
+                   f"orbit's |z| is of order 1, where fixed<32,29>'s step of 2^-29 is finer than "
+                   f"binary32's 2^-24 relative one; binary32 would be the finer only while "
+                   f"|z| < 1/32.")
+    else:
+        verdict = (f"from width {x:g} on (pixel spacing {x / data['region'][0]:.2g}), "
+                   f"fixed<32,29> gets fewer escape counts wrong than binary32 at every depth.")
+    b32, fx = over["binary32"], over["fixed<32,29>"]
+    depth = ""
+    if b32 is not None and fx is not None:
+        depth = (f"  Each reaches {100 * data['over_share']:.0f}% wrong counts at a depth of its "
+                 f"own: binary32 at width {b32:g}, fixed<32,29> at {fx:g}, {b32 / fx:.0f}x deeper "
+                 f"(its 29 fraction bits against binary32's 24: 2^5 = 32).")
+    lines += ["", "Crossover: " + verdict + depth, ""]
     cr = data["cycles_per_region"]
     lines += ["The speed side (seed 3.1, Table 2): cycles per 128x64 region at "
               f"{data['iterations']} iterations (the loop is uniform, so every depth costs "
@@ -301,8 +333,10 @@ def markdown(data: dict) -> str:
 
 
 def _colour(counts, iterations: int):
+    """count / iterations on a square-root scale (never escaped: NaN, drawn
+    black); sqrt, not log: correctly rounded, the same pixels on every CPU."""
     cnt = np.asarray(counts, dtype=float)
-    return np.where(cnt >= iterations, np.nan, np.log(cnt))
+    return np.where(cnt >= iterations, np.nan, np.sqrt(cnt / iterations))
 
 
 def write(out_dir: Path, data: dict) -> None:
@@ -339,12 +373,15 @@ def write(out_dir: Path, data: dict) -> None:
     cmap = plt.get_cmap("magma").with_extremes(bad="black")
     for row, w in zip(axes, strips):
         ref = counts[w]["float64"]
+        escaped = ref[ref < it]
+        lo, hi = (_colour(np.array([escaped.min(), escaped.max()]), it) if escaped.size
+                  else (0.0, 1.0))
         for ax, (key, title) in zip(row, (("float64", "float64 (reference)"),
                                           ("binary32", "mandelbrot_float.pf"),
                                           ("fixed<32,29>", "mandelbrot_fixed.pf"))):
             c = counts[w][key]
-            ax.imshow(_colour(c, it), cmap=cmap, interpolation="nearest",
-                      vmin=0.0, vmax=float(np.log(it)))
+            ax.imshow(_colour(c, it), cmap=cmap, interpolation="nearest", vmin=float(lo),
+                      vmax=float(hi) if hi > lo else float(lo) + 1e-3)
             wrong = "" if key == "float64" else f": {100 * np.mean(c != ref):.1f}% differ"
             ax.set_title(f"{title}, width {w:g}{wrong}", fontsize=9)
             ax.set_xticks([])

@@ -62,41 +62,45 @@ NOT_OURS = ("the UNC nanoManipulator project's surface-visualisation shaders (se
 WHY = {
     "brick": {
         "shader": "realbrick.pf: seed Figure 3's brick with section 3's additions (bumped "
-                  "mortar, grain, swirls, brick-to-brick colour: three noise calls, four "
-                  "normalize), diffuse only, brick coordinates in 16-bit fixed point",
-        "time": "the paper's brick is Figure 1a's (Table 1: 'the first four shaders appear in "
-                "Figure 1'); ours is a reconstruction of its description, and its noise is "
-                "float (pfman has no fixed-point noise call; seed Table 2's fixed16 noise is "
-                "4x cheaper)",
-        "bytes": "ours allocates far less working memory than the paper's compiler did "
-                 "(seed Table 4: its fancy brick needed 101 bytes with allocation; see "
-                 "reports/table4.md for ours), so more is left; the paper's figure also "
-                 "includes whatever its shaders kept in pixel memory that ours keep on the "
-                 "host (uniforms)",
+                  "mortar, grains, swirls, brick-to-brick colour: three float noise calls and "
+                  "four normalize), its normal faced forward as in the simple brick, diffuse "
+                  "only, brick coordinates in 16-bit fixed point; the two Figure 5 instances",
+        "time": "ours is a reconstruction of Figure 1a's brick from its description (Table 1's "
+                "brick: 'the first four shaders appear in Figure 1'); its noise is float "
+                "(pfman has no fixed-point noise call; seed Table 2's 16-bit noise costs about "
+                "a quarter of the float one), and our binary32 multiply costs more than the "
+                "paper's (reports/table2.md: gradual underflow)",
+        "bytes": "ours leaves more: our allocator needs less working memory than the paper's "
+                 "compiler did (seed Table 4: its fancy brick allocated 101 bytes; realbrick's "
+                 "working area is on the memory line below)",
     },
     "ripple reflection": {
-        "shader": "ripplemirror.pf: two drops' waves (fast cos, sqrt, divide each) tilt the "
-                  "normal, reflect the eye ray, a sphere-map lookup in texture memory, glints "
-                  "of the lights",
-        "time": "a reconstruction from one sentence of the paper (seed 6.1.4); close",
-        "bytes": "close",
+        "shader": "ripplemirror.pf: the waves of two drops (a fast cos, a sqrt and a divide "
+                  "each) tilt the normal, the eye ray is reflected and looked up in a sphere "
+                  "map in texture memory, the lights add glints",
+        "time": "ours is a reconstruction from one sentence (seed 6.1.4) and the picture: the "
+                "paper's may have had more waves, fewer normalize or another reflection lookup",
+        "bytes": "ours keeps I, dPdu and dPdv in its fixed area (36 bytes) for the reflection "
+                 "and the tilted normal",
     },
     "planks": {
         "shader": "planks.pf: boards with staggered ends, each a part of one wood image in "
                   "texture memory, gaps, diffuse and a Blinn highlight (exponent by squaring)",
-        "time": "close",
-        "bytes": "every value of ours is binary32 or 16-bit fixed and the globals (P, N, "
-                 "s, t, Ci, Oi) and the light slots (L, Cl) live in its fixed area: 12 "
-                 "bytes per colour or vector; the paper's 105 free suggests a leaner map "
-                 "(e.g. colours in 8-bit fixed point, seed 3.1 cites 8 to 16 bits as enough)",
+        "time": "a textured board with one highlight: mostly normalize and dot products, as a "
+                "1998 real-time shader would be",
+        "bytes": "ours leaves fewer: every value is binary32 and the globals (P, N, s, t, Ci, "
+                 "Oi) and the light slots (L, Cl) sit in its fixed area at 12 bytes per colour "
+                 "or vector; the paper's 105 suggests a leaner map (e.g. colours in 8-bit fixed "
+                 "point: seed 3.1 cites 8 to 16 bits as enough for colours)",
     },
     "bowling pin": {
-        "shader": "bowlingpin.pf: a decal (colour and mask images in texture memory) on a "
+        "shader": "bowlingpin.pf: a decal (a colour image and its mask in texture memory) on a "
                   "white lathe surface, diffuse and a Blinn highlight (exponent by squaring)",
-        "time": "our binary32 multiply and add cost more than the paper's (reports/"
-                "table2.md: gradual underflow; flush-to-zero would be closer), and a shader "
-                "of this kind is mostly normalize and dot products",
-        "bytes": "close",
+        "time": "ours is a little slower: our binary32 multiply and add cost more than the "
+                "paper's (reports/table2.md: gradual underflow; flush-to-zero would be "
+                "closer), and a shader of this kind is mostly normalize and dot products",
+        "bytes": "the same fixed area as planks (binary32 globals and light slots), so a few "
+                 "bytes fewer than the paper's",
     },
 }
 
@@ -262,22 +266,24 @@ def markdown(data: dict) -> str:
             f"{_f(r['full_region_us'], '{:.2f}')} | {_f(r.get('ratio'), '{:.2f}')} | "
             f"{_f(r.get('paper_bytes_free'))} | {_f(r['bytes_free'])} | "
             f"{_f(r['median_us'], '{:.0f}')} / {_f(r['max_us'], '{:.0f}')} | "
-            f"{', '.join(r['lights'])} | {r['variant']} | {met} |")
+            f"{', '.join(r['lights']) or 'none'} | {r['variant']} | {met} |")
     lines += ["", "## Frame time, frames per second and bandwidth", "",
               f"Seed 6.1: 30 frames/s is {data['seed_region_budget_us']['4']} us per region on "
               f"4 shading nodes, {data['seed_region_budget_us']['16']} us on 16; seed 6.2: "
               f"{data['seed_bytes_per_pixel']} bytes per pixel at 1280x1024 and 30 Hz.", "",
               "| scene | size | frame ms (4 nodes) | fps (4) | frame ms (16 nodes) | fps (16) "
-              "| bytes/pixel |", "|---|---|---:|---:|---:|---:|---:|"]
+              "| 30 Hz on 4 / 16 nodes | bytes/pixel (budget 142) |",
+              "|---|---|---:|---:|---:|---:|---|---:|"]
     seen = set()
     for r in data["rows"]:
         if r["shader"] is None or r["scene"] in seen:
             continue
         seen.add(r["scene"])
         for fr in r["frames"]:
+            hz = " / ".join("yes" if fr[f"fps_{n}_nodes"] >= 30 else "no" for n in (4, 16))
             lines.append(f"| {r['scene']} | {_size(fr)} | {fr['frame_us_4_nodes'] / 1000:.2f} | "
                          f"{fr['fps_4_nodes']:.1f} | {fr['frame_us_16_nodes'] / 1000:.2f} | "
-                         f"{fr['fps_16_nodes']:.1f} | {fr['bytes_per_pixel']:.1f} |")
+                         f"{fr['fps_16_nodes']:.1f} | {hz} | {fr['bytes_per_pixel']:.1f} |")
     lines += ["", "## Per row: what the shader is and what makes ours differ", ""]
     for r in data["rows"]:
         why = r.get("why") or {}

@@ -2,30 +2,19 @@
 (scenes.lathe) with a decal texture, the red neck stripes and crown of
 scenes.images.pin_decal, generated here -- standing on a lane of narrow
 maple boards (an instance of planks.pf with its own bound values), the pit
-dark behind them.  Units are inches.  Lit by scenes.lighting's ambient and
+dark behind them.  Units are inches.  Lit by scenes.setup's ambient and
 distant light.  See scenes/brick_wall.py for how scene files are run.
 """
 from sim.gl import *
 from scenes.images import pin_decal, wood
 from scenes.lathe import bowling_pin, draw_lathe
-from scenes.lighting import ambient_and_sun
+from scenes.setup import ambient_and_sun, quad, texture, view
 
 if __name__ == "__main__":
     Context(640, 512, variant="fast")
-width, height = glGetIntegerv(GL_VIEWPORT)[2:]
-
-
-def texture(image, fmt):
-    name = glGenTextures(1)
-    glBindTexture(GL_TEXTURE_2D, name)
-    glTexImage2D(GL_TEXTURE_2D, 0, fmt, image.shape[1], image.shape[0], 0, fmt,
-                 GL_UNSIGNED_BYTE, image)
-    return name
-
-
 rgb, mask = pin_decal()
-decal, decal_mask = texture(rgb, GL_RGB), texture(mask, GL_LUMINANCE)
-maple = texture(wood(), GL_RGB)
+decal, decal_mask = texture(rgb), texture(mask)
+maple = texture(wood())
 
 glLoadExtensionCodeEXT("bowlingpin.pf")
 glLoadExtensionCodeEXT("planks.pf")
@@ -42,24 +31,13 @@ glBoundMaterialEXT(GL_FRONT, "wood_width", 6.0)
 glBoundMaterialEXT(GL_FRONT, "Ks", 0.4)
 glEndShaderEXT()
 
-glClearColor(0.03, 0.03, 0.04, 1)
-glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
-glEnable(GL_DEPTH_TEST)
-glMatrixMode(GL_PROJECTION)
-glLoadIdentity()
-gluPerspective(30, width / height, 5, 400)
-glMatrixMode(GL_MODELVIEW)
-glLoadIdentity()
-gluLookAt(8, 16, 70, 0, 9, -14, 0, 1, 0)
+view(eye=(8, 16, 70), center=(0, 9, -14), fovy=30, near=5, far=400, clear=(0.03, 0.03, 0.04))
 ambient_and_sun(ambient=0.35, intensity=1.25, direction=(-0.4, 1.0, 0.8))
 
 glShaderEXT(lane)
 glNormal3f(0, 1, 0)
-glBegin(GL_QUADS)                        # 42 inches wide, from the camera to the pit
-for s, t in ((0, 0), (1, 0), (1, 1), (0, 1)):
-    glTexCoord2f(42 * s, 120 * t)
-    glVertex3f(42 * s - 21, 0, 60 - 120 * t)
-glEnd()
+quad(lambda s, t: (42 * s - 21, 0, 60 - 120 * t),      # 42 inches wide, from the camera
+     lambda s, t: (42 * s, 120 * t))                   # to the pit
 
 glShaderEXT(pin)
 profile = bowling_pin(20)

@@ -2,7 +2,7 @@
 yellow bricks -- of one shading function, realbrick.pf (the brick of seed
 Figure 1a), with different bound values for the width, height, mortar and
 colours of the bricks (seed 4.3: glNewShaderEXT / glBoundMaterialEXT /
-glEndShaderEXT).  Lit by scenes.lighting's ambient and distant light; the
+glEndShaderEXT).  Lit by scenes.setup's ambient and distant light; the
 walls turn a little toward the viewer.
 
 A scene file is a short Python program using sim.gl on the current context:
@@ -13,12 +13,10 @@ scenes/brick_wall.py``) it makes a 640x512 context itself and writes
 brick_wall.png.
 """
 from sim.gl import *
-from scenes.lighting import ambient_and_sun
+from scenes.setup import ambient_and_sun, quad, view
 
 if __name__ == "__main__":
     Context(640, 512, variant="fast")
-width, height = glGetIntegerv(GL_VIEWPORT)[2:]
-
 glLoadExtensionCodeEXT("realbrick.pf")
 fat_red = glNewShaderEXT("realbrick")
 glBoundMaterialEXT(GL_FRONT, "width", 0.25)
@@ -35,15 +33,7 @@ glBoundMaterialEXT(GL_FRONT, "mortar_color", (0.55, 0.53, 0.5))
 glBoundMaterialEXT(GL_FRONT, "swirl", 0.2)
 glEndShaderEXT()
 
-glClearColor(0.06, 0.06, 0.09, 1)
-glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
-glEnable(GL_DEPTH_TEST)
-glMatrixMode(GL_PROJECTION)
-glLoadIdentity()
-gluPerspective(40, width / height, 0.5, 20)
-glMatrixMode(GL_MODELVIEW)
-glLoadIdentity()
-gluLookAt(0, 0.2, 5.4, 0, 0, 0, 0, 1, 0)
+view(eye=(0, 0.2, 5.4), center=(0, 0, 0), clear=(0.06, 0.06, 0.09))
 ambient_and_sun(direction=(-0.4, 0.7, 0.8))
 
 for shader, x, turn in ((fat_red, -1.12, 16.0), (thin_yellow, 1.12, -16.0)):
@@ -52,11 +42,7 @@ for shader, x, turn in ((fat_red, -1.12, 16.0), (thin_yellow, 1.12, -16.0)):
     glRotatef(turn, 0, 1, 0)
     glShaderEXT(shader)
     glNormal3f(0, 0, 1)
-    glBegin(GL_QUADS)                   # 2 x 2 units; s, t over [0, 1)
-    for s, t in ((0, 0), (1, 0), (1, 1), (0, 1)):
-        glTexCoord2f(s, t)
-        glVertex3f(2 * s - 1, 2 * t - 1, 0)
-    glEnd()
+    quad(lambda s, t: (2 * s - 1, 2 * t - 1, 0))      # 2 x 2 units; s, t over [0, 1)
     glPopMatrix()
 
 if __name__ == "__main__":

@@ -14,6 +14,7 @@ scenes/brick_wall.py for how scene files are run.
 """
 from sim.gl import *
 from scenes import figure4
+from scenes.setup import quad
 
 if __name__ == "__main__":
     Context(640, 512)
@@ -44,11 +45,8 @@ half = width / 2
 top = (height + half / 2) / 2
 for k, shader in enumerate(shaders):
     glShaderEXT(shader)
-    glBegin(GL_QUADS)                        # s over [0, 1], t over [1/4, 3/4]
-    for s, t in ((0, 0), (1, 0), (1, 1), (0, 1)):
-        glTexCoord2f(s, 0.25 + t / 2)
-        glVertex3f(half * (k + s), top - half / 2 * (1 - t), 0)
-    glEnd()
+    quad(lambda s, t: (half * (k + s), top - half / 2 * (1 - t), 0),
+         lambda s, t: (s, 0.25 + t / 2))     # s over [0, 1], t over [1/4, 3/4]
 
 if __name__ == "__main__":
     frame = glFinish()

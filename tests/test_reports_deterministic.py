@@ -3,8 +3,9 @@
 A fast subset of the reports is written twice -- in this process, and in a subprocess under
 another OpenBLAS kernel and thread count -- and every file they write must be identical,
 except the NAME.timings.json files, which hold the wall-clock figures and nothing else
-(reports/__main__.py).  `make report` writes them all; the slow ones (precision, mandelbrot,
-table1) are compared the same way by hand before a release (see the README)."""
+(reports/__main__.py).  `make report` writes them all; the slow ones (precision, pictures,
+table1, mandelbrot) are compared the same way by hand before a release (see the README).
+``index`` (the HTML page) runs last, over what the others wrote."""
 import os
 import subprocess
 import sys
@@ -13,7 +14,7 @@ from pathlib import Path
 from reports.__main__ import main as reports_main
 
 ROOT = Path(__file__).resolve().parents[1]
-NAMES = ["table2", "table3", "table4", "noise"]
+NAMES = ["table2", "table3", "table4", "noise", "index"]
 
 
 def _files(folder: Path) -> dict:

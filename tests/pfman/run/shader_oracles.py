@@ -505,8 +505,8 @@ def surface_realbrick(params, g, lights, noise=None):
     slope_s = np.where(in_s, p["groove"] * (2 * ss / p["mortar"] - 1), 0.0)
     slope_t = np.where(in_t, p["groove"] * (2 * tt / p["mortar"] - 1), 0.0)
     color = color * grains[:, None]
-    Nf = normalize(normalize(g["N"]) - slope_s[:, None] * normalize(g["dPdu"])
-                   - slope_t[:, None] * normalize(g["dPdv"]))
+    Nf = faceforward(normalize(normalize(g["N"]) - slope_s[:, None] * normalize(g["dPdu"])
+                               - slope_t[:, None] * normalize(g["dPdv"])), g["I"])
     dsum = np.zeros((n, 3))
     for Cl, Ln in _lights_all(lights):
         dsum += Cl * np.maximum(0.0, dot(Nf, Ln))[:, None]
