@@ -4,7 +4,7 @@
 more: ``#`` headings (levels 1-4, shifted down by ``shift``), paragraphs,
 ``*`` / ``-`` bullet lists, pipe tables (the second line ``|---|---:|``
 gives the column alignment), images on a line of their own
-(``![caption](file)`` -> a figure with its caption), and inline ``code``,
+(``![caption](file)`` -> a figure with its caption, linked to the file), and inline ``code``,
 ``**bold**``, ``[text](link)``.  Everything else is text, HTML-escaped.
 ``references(html)`` lists the files a page points at (``src`` and ``href``
 values that are not URLs or fragments).
@@ -33,6 +33,13 @@ def inline(text: str) -> str:
         pos = m.end()
     out.append(html.escape(text[pos:]))
     return "".join(out)
+
+
+def figure(src: str, caption: str) -> str:
+    """An image (linked to itself, to see it at full size) with its caption."""
+    s = html.escape(src)
+    return (f'<figure><a href="{s}"><img src="{s}" alt="{html.escape(caption)}"></a>'
+            f"<figcaption>{inline(caption)}</figcaption></figure>")
 
 
 def _cells(line: str) -> list:
@@ -89,8 +96,7 @@ def markdown_to_html(text: str, shift: int = 0) -> str:
         elif _IMAGE.match(stripped):
             flush()
             caption, src = _IMAGE.match(stripped).groups()
-            blocks.append(f'<figure><img src="{html.escape(src)}" alt="{html.escape(caption)}">'
-                          f"<figcaption>{inline(caption)}</figcaption></figure>")
+            blocks.append(figure(src, caption))
         elif stripped[:2] in ("* ", "- "):
             if para:
                 flush()

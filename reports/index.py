@@ -16,7 +16,7 @@ import re
 from pathlib import Path
 
 from . import REPORTS
-from .html import markdown_to_html
+from .html import figure, markdown_to_html
 
 TITLE = "PixelFlow shading, rebuilt: the paper's tables and pictures beside ours"
 STYLE = """body { font-family: sans-serif; max-width: 72em; margin: 1em auto; padding: 0 1em;
@@ -26,7 +26,7 @@ th, td { border: 1px solid #ccc; padding: 0.15em 0.45em; }
 th { background: #eee; }
 tr:nth-child(even) td { background: #fafafa; }
 figure { display: inline-block; margin: 0.5em 1em 0.5em 0; vertical-align: top; }
-figure img { max-width: 100%; border: 1px solid #ddd; }
+figure img { max-width: 40em; width: auto; height: auto; border: 1px solid #ddd; }
 figcaption { font-size: 0.85em; color: #555; max-width: 40em; }
 section { border-top: 2px solid #bbb; margin-top: 1.5em; }
 nav li { margin: 0.1em 0; }
@@ -77,9 +77,7 @@ def page(out_dir: Path, data: dict) -> str:
                         f'{" | ".join(links)}</p>\n{markdown_to_html(text, shift=1)}\n</section>')
     others = sorted(p.name for p in out_dir.glob("*.png") if p.name not in shown)
     if others:
-        figures = "\n".join(
-            f'<figure><img src="{html.escape(f)}" alt="{html.escape(caption(f))}">'
-            f"<figcaption>{html.escape(caption(f))}</figcaption></figure>" for f in others)
+        figures = "\n".join(figure(f, caption(f)) for f in others)
         sections.append(f'<section id="other-images">\n<h2>Other images</h2>\n{figures}\n'
                         f"</section>")
         toc.append('<li><a href="#other-images">other images</a></li>')

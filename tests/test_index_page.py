@@ -20,9 +20,10 @@ def test_markdown_tables_images_lists_and_inline():
     assert '<a href="t.md">a link</a>' in out
     assert '<th style="text-align:right">us</th>' in out
     assert '<td style="text-align:right">0.07</td>' in out and "<code>x</code>" in out
-    assert '<figure><img src="pic.png" alt="a caption"><figcaption>a caption</figcaption>' in out
+    assert ('<figure><a href="pic.png"><img src="pic.png" alt="a caption"></a>'
+            '<figcaption>a caption</figcaption>') in out
     assert "<li>two continued</li>" in out and out.endswith("<p>end</p>")
-    assert references(out) == ["t.md", "pic.png"]
+    assert references(out) == ["t.md", "pic.png", "pic.png"]
 
 
 def test_index_links_every_report_and_every_reference_exists(tmp_path):
