@@ -312,7 +312,8 @@ def markdown(data: dict) -> str:
     if b32 is not None and fx is not None:
         depth = (f"  Each reaches {100 * data['over_share']:.0f}% wrong counts at a depth of its "
                  f"own: binary32 at width {b32:g}, fixed<32,29> at {fx:g}, {b32 / fx:.0f}x deeper "
-                 f"(its 29 fraction bits against binary32's 24: 2^5 = 32).")
+                 f"(on the sweep's grid of depths; 29 fraction bits against binary32's 24 would "
+                 f"predict 2^5 = 32).")
     lines += ["", "Crossover: " + verdict + depth, ""]
     cr = data["cycles_per_region"]
     lines += ["The speed side (seed 3.1, Table 2): cycles per 128x64 region at "
