@@ -386,11 +386,14 @@ def _light(item) -> tuple:
     return (lt if isinstance(lt, Shader) else Shader(lt)), u
 
 
-#: The texture memory of ``region_cost``: a grey luminance image under the
-#: name "" -- the default of a string parameter -- so a shader that looks up
-#: a texture named by a parameter left at its default can be costed (a
-#: lookup's cycles do not depend on the image).
-SAMPLE_TEXTURES = {"": np.full((4, 4), 0.5)}
+#: The texture memory of ``region_cost``: a grey RGB image under the name ""
+#: -- the default of a string parameter -- so a shader that looks up a
+#: texture named by a parameter left at its default can be costed.  A
+#: lookup's cycles do not depend on the image, but how many lookups a
+#: colour ``texture()`` makes does: one per channel the map has (a channel
+#: it lacks is a fill, pfman.host_frame.emit_texture), so the sample map has
+#: three, as a colour image does.
+SAMPLE_TEXTURES = {"": np.full((4, 4, 3), 0.5)}
 
 
 def region_cost(compiled, uniforms=None, lights=STANDARD_LIGHTS, variant: str = "exact",
@@ -407,10 +410,10 @@ def region_cost(compiled, uniforms=None, lights=STANDARD_LIGHTS, variant: str = 
     ``sample_inputs(width, height)``) fixes them.  ``textures``: the region's
     texture memory (default ``SAMPLE_TEXTURES``).  ``us`` at ``CLOCK_HZ``."""
     shader = compiled if isinstance(compiled, Shader) else Shader(compiled, variant)
-    region = Region(width, height,
-                    textures=dict(SAMPLE_TEXTURES if textures is None else textures))
+    textures = dict(SAMPLE_TEXTURES if textures is None else textures)
+    region = Region(width, height, textures=textures)
     inputs = sample_inputs(width, height) if inputs is None else inputs
-    env = DEFAULT_ENVIRONMENT.with_textures({})      # empty texture memory: lookups give their fill
+    env = DEFAULT_ENVIRONMENT.with_textures(textures)  # the host knows what texture memory holds
     if shader.kind == "surface":
         cycles = shader.run(region, uniforms, [_light(x) for x in lights], inputs, env=env).total
     elif shader.kind in stages.ALONE_KINDS:

@@ -27,7 +27,7 @@ def test_report_and_images(small, tmp_path):
                                                  "wood_planks_128x64", "wood_planks_64x32_4x"}
     pictures.write(tmp_path, small)
     md = pictures.markdown(golden)
-    refs = references(markdown_to_html(md))
+    refs = set(references(markdown_to_html(md)))     # each image also links to itself
     assert len(refs) == 4 and all((tmp_path / r).stat().st_size > 100 for r in refs)
 
 
