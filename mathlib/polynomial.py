@@ -2,12 +2,9 @@
 
 ``kernel(name, variant)`` returns the json entry (loaded once, from the file next to this
 module).  ``evaluate(name, variant, u)`` evaluates that kernel at the reduced argument ``u``
-(a binary32 ``Float``) in exactly the op order of ``fitting.kernels.evaluate`` (the
-definition, copied here as a fact so mathlib does not import fitting):
-
-  x = u - shift (only if shift != 0);  x2 = x * x (forms that use it);
-  Horner in T (x2 or x): p = c[n-1]; p = p * T; p = p + c[j] for j = n-2..0;
-  then the form's combine step (see ``_COMBINE``).
+(a binary32 ``Float``): x = u - shift (only if shift != 0), then the form's op order of
+``mathlib.kernel_forms`` -- the functions the fitting ran on numpy float32 (fitting.kernels),
+here on ``ff.Float``.
 
 Every step is one ``ff.Float`` op rounded in the current rounding mode (round-to-nearest-even
 by default), so the cycles come from the cost table and on the fast engine the bits equal
@@ -24,6 +21,8 @@ from pathlib import Path
 import numpy as np
 
 import fixedfloat as ff
+
+from . import kernel_forms
 
 _DATA = Path(__file__).with_name("polynomials.json")
 VARIANTS = ("exact", "fast")
@@ -92,58 +91,22 @@ def fmul(a, b, ftz: bool = False) -> ff.Float:
 
 
 def horner(coef: tuple, t: ff.Float, ftz: bool = False) -> ff.Float:
-    """p = c[n-1]; p = p*t; p = p + c[j] for j = n-2..0 (two binary32 roundings a step);
-    ``ftz``: the multiplies flush to zero (see ``check_ftz_horner`` for when that is exact)."""
-    p = coef[-1]
-    for c in coef[-2::-1]:
-        p = fmul(p, t, ftz)
-        p = p + c
+    """``kernel_forms.horner`` on binary32 ``Float``s (two roundings a step); ``ftz``: the
+    multiplies flush to zero (see ``check_ftz_horner`` for when that is exact)."""
+    p = kernel_forms.horner(coef, t, lambda a, b: fmul(a, b, ftz))
     # a one-coefficient polynomial would stay a scalar; give it the lanes' shape
     return p if p.shape == t.shape else p + const(0.0) * t
 
 
-_ONE, _HALF, _ONE_HALF = (const(v) for v in (1.0, 0.5, 1.5))
-_T_IS_X2 = {"odd", "oddc", "even", "even1", "cosw"}
-_NEEDS_X2 = _T_IS_X2 | {"x_x2p"}
+_CONSTS = {v: const(v) for v in (0.5, 1.0, 1.5)}
+_HALF, _ONE, _ONE_HALF = _CONSTS[0.5], _CONSTS[1.0], _CONSTS[1.5]
+_T_IS_X2, _NEEDS_X2 = kernel_forms.T_IS_X2, kernel_forms.NEEDS_X2
 
 
 def _combine(form: str, x: ff.Float, x2, p: ff.Float, ftz_all: bool = False) -> ff.Float:
-    if ftz_all:
-        if form == "one":
-            return _ONE + fmul(x, p, True)
-        if form == "xp":
-            return fmul(x, p, True)
-        if form == "x_x2p":
-            return x + fmul(x2, p, True)
-        if form == "x15_xp":
-            return fmul(_ONE_HALF, x, True) + fmul(x, p, True)
-    if form == "poly":
-        return p
-    if form == "one":
-        return _ONE + x * p
-    if form in ("xp", "oddc"):
-        return x * p
-    if form == "x_xp":
-        return x + x * p
-    if form == "x_x2p":
-        return x + x2 * p
-    if form == "odd":
-        x3 = x * x2
-        return x + x3 * p
-    if form == "even":
-        return p
-    if form == "even1":
-        return _ONE + x2 * p
-    if form == "cosw":
-        h = _HALF * x2
-        w = _ONE - h
-        e = (_ONE - w) - h
-        x4 = x2 * x2
-        return w + (e + x4 * p)
-    if form == "x15_xp":
-        h = _ONE_HALF * x
-        return h + x * p
-    raise ValueError(f"unknown kernel form {form!r}")
+    """``kernel_forms.combine`` on ``Float``s; ``ftz_all``: its multiplies flush to zero."""
+    return kernel_forms.combine(form, x, x2, p, _CONSTS.__getitem__,
+                                lambda a, b: fmul(a, b, ftz_all))
 
 
 def as_float32(x) -> ff.Float:
