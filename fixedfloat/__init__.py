@@ -28,6 +28,7 @@ from .fixed_format import FixedFormat
 from .floating import BFLOAT16, FLOAT16, FLOAT32, FLOAT64, Float, FloatFormat, flush_to_zero
 from .float_convert import frexp, from_fixed, ldexp, to_fixed
 from .hostarray import broadcast_to, concatenate, stack
+from . import array_protocol as _array_protocol  # noqa: F401  installs np.<ufunc>(x) on Fixed and Float
 from .ops import (absolute, add, ceil, div, floor, maximum, minimum, mod, mul, neg, rint, sqrt,
                   sub, trunc)
 from .where import where

@@ -229,3 +229,6 @@ def array_function(owner, func, args: tuple, kwargs: dict):
         params = ", ".join(inspect.signature(impl).parameters)
         raise TypeError(f"{name} on {type(owner).__name__} takes only ({params}): {e}") from None
     return impl(*args, **kwargs)
+
+
+_ha.install_protocol(array_ufunc, array_function)

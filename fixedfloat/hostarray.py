@@ -133,15 +133,23 @@ class HostArray:
         return out if dtype is None else out.astype(dtype, copy=False)
 
     # numpy calls these for np.<ufunc>(x) and np.<function>(x)
+    # (the handlers live in fixedfloat.array_protocol, which routes to the operations of
+    # fixed.py and floating.py -- modules built on this one -- and installs itself here
+    # when the package is imported: no import back from this module)
     def __array_ufunc__(self, ufunc, method, *inputs, **kwargs):
-        # late import: array_protocol routes to the operations of fixed.py and floating.py,
-        # which build their classes on this module
-        from .array_protocol import array_ufunc
-        return array_ufunc(self, ufunc, method, inputs, kwargs)
+        return _PROTOCOL["ufunc"](self, ufunc, method, inputs, kwargs)
 
     def __array_function__(self, func, types, args, kwargs):
-        from .array_protocol import array_function   # late, as above
-        return array_function(self, func, args, kwargs)
+        return _PROTOCOL["function"](self, func, args, kwargs)
+
+
+_PROTOCOL: dict = {}
+
+
+def install_protocol(array_ufunc, array_function) -> None:
+    """Set the handlers of ``np.<ufunc>(x)`` and ``np.<function>(x)`` for every
+    HostArray (fixedfloat.array_protocol calls this once, on import)."""
+    _PROTOCOL.update(ufunc=array_ufunc, function=array_function)
 
 
 def _plain_index(idx):

@@ -1,4 +1,5 @@
-"""Parser: tokens -> AST (recursive descent).
+"""Parser: tokens -> AST (recursive descent).  (One module of about 800 lines on
+purpose: the grammar, one method per rule, reads best in one file.)
 
 Contract: `parse(source, sink) -> ast.Program` never raises for any input.
 Syntax errors go to the sink; the parser then resynchronises at the next

@@ -1,8 +1,12 @@
 """The modules of pfman and sim import each other without cycles, and the layers
-point one way: sim never imports pfman, nothing in pfman imports the command line.
+point one way: sim never imports pfman, nothing in pfman imports the command line;
+the modules of every other package have no cycles among themselves either, except
+the ones in ``ALLOWED`` (each with a comment at the import saying why).
 Imports inside functions count (a late import hides a cycle; it does not remove it)."""
 import ast
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("pfman", "sim")
@@ -15,8 +19,8 @@ def _module_name(path: Path) -> str:
     return ".".join(parts)
 
 
-def _modules() -> dict:
-    return {_module_name(p): p for pkg in PACKAGES for p in (ROOT / pkg).rglob("*.py")}
+def _modules(packages=PACKAGES) -> dict:
+    return {_module_name(p): p for pkg in packages for p in (ROOT / pkg).rglob("*.py")}
 
 
 def _imports(name: str, path: Path, known: set) -> set:
@@ -45,8 +49,8 @@ def _imports(name: str, path: Path, known: set) -> set:
     return out
 
 
-def _graph() -> dict:
-    modules = _modules()
+def _graph(packages=PACKAGES) -> dict:
+    modules = _modules(packages)
     known = set(modules)
     return {name: _imports(name, path, known) for name, path in modules.items()}
 
@@ -100,6 +104,22 @@ def test_layers_point_one_way():
             assert "pfman.cli" not in targets or name == "pfman.cli", (name, targets)
     assert not any(t.startswith("sim.execute") for t in graph["sim.isa"])
     assert "sim.execute" not in graph["sim.vector"]
+
+
+#: the other packages (each on its own: edges between them are layering, not cycles)
+OTHER_PACKAGES = ("fixedfloat", "mathlib", "fitting", "reports", "benchmarks", "scenes")
+#: import edges that close a cycle on purpose: Float.to_fixed / Float.from_fixed are
+#: methods for the user's convenience, and float_convert (which holds them) is built on
+#: floating, so floating imports it late, inside those two methods
+ALLOWED = {("fixedfloat.floating", "fixedfloat.float_convert")}
+
+
+@pytest.mark.parametrize("package", OTHER_PACKAGES)
+def test_no_import_cycles_within_a_package(package):
+    graph = {name: {t for t in targets if t.split(".")[0] == package
+                    and (name, t) not in ALLOWED}
+             for name, targets in _graph((package,)).items()}
+    assert _cycle(graph) is None
 
 
 def test_the_cycle_finder_finds_a_cycle():
