@@ -12,7 +12,8 @@
 
 Modules, the way the data flows: ``context`` (the state; ``transform``
 matrices, ``vertices`` primitives and set-up, ``ext`` materials, lights,
-textures and the EXT calls, ``shaders`` loaded functions and instances),
+textures and the EXT calls, ``shaders`` loaded functions and instances,
+``shadowpass`` the depth pass glBeginShadowMapEXT / glEndShadowMapEXT),
 ``frame`` (glFinish: sim.rendering_node -> sim.compose -> sim.shading_node ->
 sim.framebuffer, and the executors), ``api`` (the module-level functions),
 ``constants``, ``hostmath``, ``errors``.

@@ -44,6 +44,7 @@ from .constants import (GL_BACK, GL_CCW, GL_COLOR_BUFFER_BIT, GL_COLOR_MATERIAL,
                         DEPTH_FUNC_NAMES, GL_MODELVIEW, GL_PROJECTION, GL_TEXTURE)
 from .errors import GLError
 from .ext import ShadingState
+from .shadowpass import ShadowPassState
 from .hostmath import to_column_major
 from .transform import TransformState
 from .vertices import VertexState
@@ -60,7 +61,7 @@ def current() -> "Context":
     return _current
 
 
-class Context(TransformState, VertexState, ShadingState):
+class Context(TransformState, VertexState, ShadingState, ShadowPassState):
     """One machine and its state (module doc)."""
 
     def __init__(self, width: int, height: int, *, samples: int = 1, render_nodes: int = 1,
@@ -106,6 +107,7 @@ class Context(TransformState, VertexState, ShadingState):
         self._init_transform()
         self._init_vertices()
         self._init_shading()
+        self._init_shadow_pass()
         self.make_current()
 
     # -- context ------------------------------------------------------
@@ -156,6 +158,7 @@ class Context(TransformState, VertexState, ShadingState):
 
     def glViewport(self, x, y, width, height) -> None:
         self._outside_begin("glViewport")
+        self._outside_depth_pass("glViewport")
         if width <= 0 or height <= 0:
             raise GLError("glViewport", (width, height), "needs a positive width and height")
         self.viewport = (int(x), int(y), int(width), int(height))
@@ -188,6 +191,7 @@ class Context(TransformState, VertexState, ShadingState):
     def glClear(self, mask) -> None:
         """Start a new frame: forget what was drawn (colour and depth together)."""
         self._outside_begin("glClear")
+        self._outside_depth_pass("glClear")
         if not mask & GL_DEPTH_BUFFER_BIT or not mask & GL_COLOR_BUFFER_BIT:
             raise GLError("glClear", mask, "clears colour and depth together on this machine: "
                           "pass GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT")
@@ -216,5 +220,6 @@ class Context(TransformState, VertexState, ShadingState):
     def glFinish(self):
         """Shade what was drawn since glClear; returns the Frame."""
         self._outside_begin("glFinish")
+        self._outside_depth_pass("glFinish")
         from .frame import render
         return render(self)

@@ -36,6 +36,10 @@ Choices where the seed is silent (written down here, used by sim.gl):
   string: set a shader's string parameter to the number (or its string).
   Texture memory holds 64 MB (width x height x channels x bytes per
   component); an image that does not fit raises and changes nothing.
+  A texture object may also hold a shadow map rendered by the machine
+  (glBeginShadowMapEXT / glEndShadowMapEXT, sim.gl.shadowpass); the maps a
+  frame sends to the shading nodes are those named by a string uniform of an
+  instance drawn or of an enabled light.
 """
 from __future__ import annotations
 

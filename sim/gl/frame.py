@@ -177,6 +177,7 @@ def frame_plan(ctx, shader_ids) -> FramePlan:
                                       uniforms, ctx.bound_varying(inst), inst.layout)
     lights = [LightSpec(lt.light_id, lt.name, lt.function.source, dict(lt.uniforms), ctx.variant)
               for lid, lt in sorted(ctx.lights.items()) if lt.enabled]
+    names |= {v for lt in lights for v in lt.uniforms.values() if isinstance(v, str)}
     textures = {str(k): img for k, (img, _) in ctx.texture_objects.items() if str(k) in names}
     view = ctx.last_view or (ctx.projection, ctx.viewport)
     return FramePlan(instances, lights, preshade_for(*view), ctx.grid, ctx.region_w,

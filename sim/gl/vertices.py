@@ -231,13 +231,14 @@ class VertexState:
 
     def _set_up(self, sid: int, verts, tris: np.ndarray) -> None:
         inst = self.instances[sid]
-        layout = inst.layout
+        depth_pass = self.depth_pass
+        fields = () if depth_pass is not None else inst.layout.fields   # depth only
         pos = np.array([v[0] for v in verts], dtype=np.float64)
         eye = hm.transform_points(self.modelview, pos)
         clip = hm.transform_points(self.projection, eye)
         columns, spans, per_tri = [clip], {}, {}
         at = 4
-        for f in layout.fields:
+        for f in fields:
             if f.name in PER_TRIANGLE:
                 with np.errstate(all="ignore"):
                     eye3 = eye[:, :3] / eye[:, 3:4]
@@ -271,13 +272,17 @@ class VertexState:
         seq = self._seq + np.arange(m, dtype=np.int64)
         self._seq += m
         params = {}
-        for f in layout.fields:
+        for f in fields:
             if f.name in per_tri:
                 v = per_tri[f.name][source]
                 params[f.name] = np.repeat(v[:, None, :], 3, axis=1)
             else:
                 a, b = spans[f.name]
                 params[f.name] = rows[:, a:b][out_tris]
+        if depth_pass is not None:
+            depth_pass.batches.append({"tris": raster.Triangles(X[keep], Y[keep], zw[out_tris],
+                                                                inv_w[out_tris], seq)})
+            return
         self.last_view = (self.projection, tuple(self.viewport))
         self.batches.append({
             "shader": sid,
