@@ -17,7 +17,8 @@ light shadowpoint(float intensity = 1; color lightcolor = 1;
 {
     illuminate(from) {
         Cl = intensity * lightcolor / (L . L);
-        Cl *= 1 - shadow(shadowname, Ps, "samples", samples, "blur", blur, "bias", bias);
+        if (shadowname != "")
+            Cl *= 1 - shadow(shadowname, Ps, "samples", samples, "blur", blur, "bias", bias);
     }
 }
 """

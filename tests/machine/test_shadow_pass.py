@@ -56,6 +56,16 @@ RECEIVER = (-1, -1, 1, 1, Fraction(-1, 2))
 OCCLUDER = (Fraction(-1, 4), Fraction(-1, 4), Fraction(1, 4), Fraction(1, 4), Fraction(1, 2))
 
 
+def _matrices(projection, modelview=lambda: None):
+    """Load the projection and modelview matrices made by two calls."""
+    glMatrixMode(GL_PROJECTION)
+    glLoadIdentity()
+    projection()
+    glMatrixMode(GL_MODELVIEW)
+    glLoadIdentity()
+    modelview()
+
+
 def _draw_sheared_scene():
     for x0, y0, x1, y1, z in (RECEIVER, OCCLUDER):
         scenes.quad(float(x0), float(y0), float(x1), float(y1), float(z))
@@ -63,23 +73,13 @@ def _draw_sheared_scene():
 
 def _sheared_light_pass(tex, size=MAP):
     glBeginShadowMapEXT(tex, size, size)
-    glMatrixMode(GL_PROJECTION)
-    glLoadIdentity()
-    glOrtho(-1.5, 1.5, -1.5, 1.5, -2, 2)
-    glMatrixMode(GL_MODELVIEW)
-    glLoadIdentity()
-    glMultMatrixf(SHEAR)
+    _matrices(lambda: glOrtho(-1.5, 1.5, -1.5, 1.5, -2, 2), lambda: glMultMatrixf(SHEAR))
     _draw_sheared_scene()
     glEndShadowMapEXT()
 
 
 def _camera():
-    glMatrixMode(GL_PROJECTION)
-    glLoadIdentity()
-    glOrtho(-1, 1, -1, 1, 0.5, 3)
-    glMatrixMode(GL_MODELVIEW)
-    glLoadIdentity()
-    glTranslatef(0, 0, CAMERA_Z)
+    _matrices(lambda: glOrtho(-1, 1, -1, 1, 0.5, 3), lambda: glTranslatef(0, 0, CAMERA_Z))
 
 
 def _light_coords(x, y, z):
@@ -141,11 +141,7 @@ def test_perspective_depth_map_matches_float64_depths():
     ctx = _context()
     tex = glGenTextures(1)
     glBeginShadowMapEXT(tex, 8, 8)
-    glMatrixMode(GL_PROJECTION)
-    glLoadIdentity()
-    gluPerspective(90, 1, n, f)
-    glMatrixMode(GL_MODELVIEW)
-    glLoadIdentity()
+    _matrices(lambda: gluPerspective(90, 1, n, f))
     scenes.quad(-1, -1, 1, 1, -d)         # the central half of the 90-degree view
     glEndShadowMapEXT()
     depth = ctx.texture_objects[tex][0].depth
@@ -219,12 +215,8 @@ def test_light_shadow_of_a_machine_rendered_map():
     ctx = gl.Context(24, 24, executor=gl.InlineExecutor(), region=(24, 24))
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
     glEnable(GL_DEPTH_TEST)
-    glMatrixMode(GL_PROJECTION)
-    glLoadIdentity()
-    glOrtho(-1.5, 1.5, -1.5, 1.5, 0.5, 10)
-    glMatrixMode(GL_MODELVIEW)
-    glLoadIdentity()
-    gluLookAt(0, 5, 0, 0, 0, 0, 0, 0, -1)
+    _matrices(lambda: glOrtho(-1.5, 1.5, -1.5, 1.5, 0.5, 10),
+              lambda: gluLookAt(0, 5, 0, 0, 0, 0, 0, 0, -1))
 
     def floor_and_square():
         glBegin(GL_QUADS)
@@ -235,12 +227,8 @@ def test_light_shadow_of_a_machine_rendered_map():
 
     tex = glGenTextures(1)
     glBeginShadowMapEXT(tex, 64, 64)
-    glMatrixMode(GL_PROJECTION)
-    glLoadIdentity()
-    gluPerspective(90, 1, 0.5, 10)
-    glMatrixMode(GL_MODELVIEW)
-    glLoadIdentity()
-    gluLookAt(*light, light[0], 0, light[2], 0, 0, -1)
+    _matrices(lambda: gluPerspective(90, 1, 0.5, 10),
+              lambda: gluLookAt(*light, light[0], 0, light[2], 0, 0, -1))
     floor_and_square()
     glEndShadowMapEXT()
     glLoadExtensionCodeEXT(LIGHT_AND_SUM)
@@ -375,3 +363,68 @@ def test_singular_matrices_raise(ctx):
     with pytest.raises(GLError, match="GL_PROJECTION.*light's projection matrix is singular"):
         glEndShadowMapEXT()
     assert ctx.depth_pass is not None and 1 not in ctx.texture_objects
+
+
+# ---------------------------------------------------------------- environment maps
+
+ENV_LOOKUP = """
+surface envlook(string envname = "")
+{
+    Oi = Os;
+    Ci = color environment(envname, normalize(N));
+}
+"""
+
+
+def test_environment_map_from_glteximage2d_reaches_environment():
+    # a 4 x 2 lat-long RGB map (sim.maps' convention: row floor(t h), t =
+    # acos(d.y) / pi; column floor(s w), s = 1/2 + atan2(d.x, -d.z) / (2 pi));
+    # eight quads, each with the normal pointing at one texel's centre
+    texels = (np.arange(24, dtype=np.uint8).reshape(2, 4, 3) * 10 + 15)
+    ctx = gl.Context(16, 8, executor=gl.InlineExecutor(), region=(16, 8))
+    scenes.ortho()
+    tex = glGenTextures(1)
+    glBindTexture(GL_TEXTURE_2D, tex)
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, 4, 2, 0, GL_RGB, GL_UNSIGNED_BYTE, texels.tobytes())
+    glLoadExtensionCodeEXT(ENV_LOOKUP)
+    sid = glNewShaderEXT("envlook")
+    glBoundMaterialEXT(GL_FRONT, "envname", tex)
+    glEndShaderEXT()
+    glShaderEXT(sid)
+    for row in range(2):
+        for col in range(4):
+            theta = (row + 0.5) / 2 * np.pi
+            phi = ((col + 0.5) / 4 - 0.5) * 2 * np.pi
+            glNormal3f(np.sin(theta) * np.sin(phi), np.cos(theta), -np.sin(theta) * np.cos(phi))
+            x0, y0 = -1 + col * 0.5, 1 - (row + 1)             # map row 0 on the top half
+            scenes.quad(x0, y0, x0 + 0.5, y0 + 1)
+    frame = glFinish()
+    ctx.close()
+    for row in range(2):
+        for col in range(4):
+            block = frame.image[4 * row:4 * row + 4, 4 * col:4 * col + 4]
+            assert (block == texels[row, col]).all(), (row, col, block[0, 0], texels[row, col])
+
+
+def test_shadow_demo_scene_darkens_only_where_the_square_hides_the_lamp():
+    # the scene file at 48 x 40, then the same drawing with the lamp's map
+    # unnamed (glFinish renders what was drawn again, with the lights then):
+    # the map only darkens, and it darkens the floor on the side of the
+    # square away from the lamp (the lamp is at +x: the image's right)
+    import runpy
+    from pathlib import Path
+    scene = Path(__file__).resolve().parents[2] / "scenes" / "shadow_demo.py"
+    ctx = gl.Context(48, 40, variant="fast", executor=gl.InlineExecutor(), region=(48, 40))
+    names = runpy.run_path(str(scene), run_name="__pfman_render__")
+    shadowed = glFinish().image.astype(int)
+    glLightfv(names["lamp"], "shadowname", "")
+    unshadowed = glFinish().image.astype(int)
+    ctx.close()
+    assert (shadowed <= unshadowed).all()
+    dark = (shadowed < unshadowed).any(axis=2)
+    rows, cols = np.nonzero(dark)
+    assert len(rows) >= 20
+    lit_square = (unshadowed[:, :, 0] > 2 * unshadowed[:, :, 1]) & ~dark   # the red square
+    sq_rows, sq_cols = np.nonzero(lit_square)
+    assert len(sq_rows) >= 10
+    assert cols.mean() < sq_cols.mean() - 2    # cast toward -x: left of the square
