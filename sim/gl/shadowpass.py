@@ -53,7 +53,8 @@ Contract
 * Texture memory counts 4 bytes per texel (binary32 depth) against the 64 MB.
 * Errors (GLError, nothing changed): a texture that is not a positive
   integer; a width or height that is not a positive integer; a map that does
-  not fit in texture memory; glBeginShadowMapEXT inside a pass (nesting) or
+  not fit in texture memory (checked at both calls: glTexImage2D may fill
+  it during the pass); glBeginShadowMapEXT inside a pass (nesting) or
   glEndShadowMapEXT without one; glClear, glFinish and glViewport inside a
   pass; a projection at glEndShadowMapEXT or a shading space E that is
   singular.
@@ -159,6 +160,14 @@ class ShadowPassState:
             raise GLError(call, None, f"is not allowed inside a depth pass (texture "
                           f"{self.depth_pass.texture}: call glEndShadowMapEXT first)")
 
+    def _check_fits(self, call: str, texture: int, w: int, h: int) -> None:
+        nbytes = w * h * DEPTH_BYTES
+        old = self.texture_objects.get(texture, (None, 0))[1]
+        if self.texture_bytes - old + nbytes > TEXTURE_MEMORY_BYTES:
+            raise GLError(call, (w, h), f"texture memory exceeded: this depth map needs "
+                          f"{nbytes} bytes, {self.texture_bytes - old} of "
+                          f"{TEXTURE_MEMORY_BYTES} (64 MB) are in use")
+
     def glBeginShadowMapEXT(self, texture, width, height) -> None:
         """Start a depth pass into texture object ``texture``, ``width`` x
         ``height`` texels; the current modelview is the shading space."""
@@ -174,12 +183,7 @@ class ShadowPassState:
                           f"positive integer (a name from glGenTextures)")
         w = _positive_int(call, width, "width")
         h = _positive_int(call, height, "height")
-        nbytes = w * h * DEPTH_BYTES
-        old = self.texture_objects.get(int(texture), (None, 0))[1]
-        if self.texture_bytes - old + nbytes > TEXTURE_MEMORY_BYTES:
-            raise GLError(call, (width, height), f"texture memory exceeded: this depth map "
-                          f"needs {nbytes} bytes, {self.texture_bytes - old} of "
-                          f"{TEXTURE_MEMORY_BYTES} (64 MB) are in use")
+        self._check_fits(call, int(texture), w, h)
         if hm.inverse_exact(self.modelview) is None:
             raise GLError(call, "GL_MODELVIEW", "the modelview matrix (the shading space) is "
                           "singular")
@@ -199,6 +203,7 @@ class ShadowPassState:
             raise GLError(call, None, "without glBeginShadowMapEXT")
         if hm.inverse_exact(self.projection) is None:
             raise GLError(call, "GL_PROJECTION", "the light's projection matrix is singular")
+        self._check_fits(call, dp.texture, dp.width, dp.height)   # textures loaded since
         matrix = map_matrix(self.projection, self.modelview, dp.eye)
         depth = depth_image(dp.batches, dp.width, dp.height, self.render_nodes,
                             self.node_seed, (self.region_w, self.region_h))

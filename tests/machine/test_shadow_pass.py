@@ -319,6 +319,17 @@ def test_begin_checks_texture_memory(ctx):
     assert ctx.depth_pass is None
 
 
+def test_end_checks_texture_memory_again(ctx):
+    glBeginShadowMapEXT(1, 2048, 2048)                 # 16 MB
+    glBindTexture(GL_TEXTURE_2D, 2)
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 2048, 2048, 0, GL_RGBA, GL_FLOAT,
+                 np.zeros(2048 * 2048 * 4, np.float32))          # 64 MB
+    with pytest.raises(GLError, match=r"glEndShadowMapEXT: \(2048, 2048\) texture memory "
+                                      r"exceeded: this depth map needs 16777216 bytes"):
+        glEndShadowMapEXT()
+    assert 1 not in ctx.texture_objects and ctx.depth_pass is not None
+
+
 def test_passes_do_not_nest(ctx):
     glBeginShadowMapEXT(1, 8, 8)
     with pytest.raises(GLError, match=r"glBeginShadowMapEXT: 2 called inside the depth pass of "
