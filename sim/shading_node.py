@@ -260,6 +260,10 @@ class _Node:
         self.plan, self.job = plan, job
         self.region = Region(plan.region_w, plan.region_h, MEMORY_BYTES)
         self.region.textures.update(plan.textures)
+        # the host knows what texture memory holds: a lookup in a map that is not there
+        # gives its fill value (pfman.host_frame), as RenderMan says, instead of an error
+        from pfman.environment import DEFAULT as _default_environment
+        self.env = _default_environment.with_textures(self.region.textures)
         self.result = RegionResult(job.index, np.zeros((self.region.lanes, 3)),
                                    transfer_bytes=job.transfer_bytes)
         self.ids = sorted(int(s) for s in job.maps)
@@ -430,7 +434,8 @@ class _Node:
             return None, need
         self.result.peak_bytes = max(self.result.peak_bytes, need)
         base = top - light.allocation.fixed_bytes
-        streams = light.streams(lu, False, base=base, ps_addr=P_ADDR, fixed_at=fixed_at)
+        streams = light.streams(lu, False, base=base, ps_addr=P_ADDR, fixed_at=fixed_at,
+                                env=self.env)
         return [ins for _, part in streams for ins in part], fixed_at
 
     def neg_L(self, at: int) -> list:
@@ -505,8 +510,8 @@ class _Node:
         for sid in self.ids:
             sh, spec = self.shaders[sid], self.plan.instances[sid]
             parts = sh.ir.streams()
-            plain = sh.streams(spec.uniforms, False)
-            amb = sh.streams(spec.uniforms, True)
+            plain = sh.streams(spec.uniforms, False, env=self.env)
+            amb = sh.streams(spec.uniforms, True, env=self.env)
             self.segments[sid] = [plain[i][1] for i in range(0, len(parts), 2)]
             self.items[sid] = [parts[i][1] for i in range(1, len(parts), 2)]
             self.explicit[sid] = [bool(it.args) for it in self.items[sid]]

@@ -439,3 +439,31 @@ def test_shadow_demo_scene_darkens_only_where_the_square_hides_the_lamp():
     sq_rows, sq_cols = np.nonzero(lit_square)
     assert len(sq_rows) >= 10
     assert cols.mean() < sq_cols.mean() - 2    # cast toward -x: left of the square
+
+
+# ---------------------------------------------------------------- maps that are not there
+
+MISSING_MAPS = """
+surface missing(string colourmap = ""; string shadowname = "")
+{
+    Oi = Os;
+    Ci = color texture(colourmap, s, t, "fill", 0.25) * (1 - shadow(shadowname, P));
+}
+"""
+
+
+def test_a_map_missing_from_texture_memory_gives_its_fill_in_a_frame():
+    # RenderMan: a lookup in a map that is not there returns the fill value (texture's
+    # "fill", default 0; shadow's 0: nothing shadowed), on the machine as on a region
+    ctx = gl.Context(8, 8, executor=gl.InlineExecutor(), region=(8, 8))
+    scenes.ortho()
+    glLoadExtensionCodeEXT(MISSING_MAPS)
+    sid = glNewShaderEXT("missing")
+    glEndShaderEXT()
+    glShaderEXT(sid)
+    glColor3f(1, 1, 1)
+    scenes.quad(-1, -1, 1, 1)
+    frame = glFinish()
+    ctx.close()
+    # 0.25 in 8-bit colour: round(0.25 * 255) = 64 (the frame buffer's 8-bit rule)
+    assert (frame.image == 64).all(), np.unique(frame.image)
