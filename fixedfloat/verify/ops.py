@@ -24,7 +24,7 @@ import numpy as np
 from ..cycles import count_cycles
 from ..engine import ENGINES, engine as _engine
 from ..float_format import FloatFormat
-from ..floating import Float, flush_to_zero, fsqrt
+from ..floating import Float, flush_to_zero, sqrt
 from ..rounding import rounding as rounding_mode
 from ..reference import float_ftz, float_int, float_numpy, float_rational
 from . import cases as C
@@ -41,7 +41,7 @@ EXHAUSTIVE_MAX_BITS = 16
 
 
 _PUBLIC = {"add": lambda x, y: x + y, "sub": lambda x, y: x - y, "mul": lambda x, y: x * y,
-           "div": lambda x, y: x / y, "sqrt": lambda x, y: fsqrt(x)}
+           "div": lambda x, y: x / y, "sqrt": lambda x, y: sqrt(x)}
 
 
 def normalize(spec: dict) -> dict:

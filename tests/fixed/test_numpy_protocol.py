@@ -13,7 +13,7 @@ import pytest
 import fixedfloat as ff
 from fixedfloat import Fixed, FixedFormat
 
-import reference as R
+from fixedfloat.reference import fixed_rational as R
 from fxhelp import F, T, check, check_bool, fx
 
 FA = (16, 8, True)
