@@ -33,9 +33,7 @@ from .lower import CompileError
 from .pipeline import check_source, compile_source, parse_source
 from .widths import dump_widths
 
-EXIT_OK = 0
-EXIT_ERRORS = 1
-EXIT_USAGE = 2
+from .exit_status import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
 
 
 def _read(path: str) -> str | None:
@@ -212,7 +210,7 @@ def add_info_command(subparsers) -> None:
 
 
 def add_render_command(subparsers) -> None:
-    """`pfman render` (pfman.render_cli; imported lazily like compile)."""
+    """`pfman render` (pfman.render_cli, which loads the machine only when it runs)."""
     from .render_cli import add_render_command as add
     add(subparsers)
 

@@ -27,7 +27,7 @@ import sys
 import time
 import traceback
 
-from .cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
+from .exit_status import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
 
 
 def parse_size(text: str) -> tuple:

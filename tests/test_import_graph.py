@@ -81,11 +81,21 @@ def test_no_import_cycles_in_pfman_or_sim():
     assert _cycle(_graph()) is None
 
 
+#: sim's two layers: the SIMD array the compiler targets (below pfman: never imports it) and
+#: the machine around it (sim.gl, rendering nodes, composition, shading nodes, frame buffer),
+#: which compiles and runs shaders with pfman (above it: pfman never imports the machine)
+ARRAY = {"sim", "sim.isa", "sim.memory", "sim.execute", "sim.vector", "sim.mathcalls",
+         "sim.externals"}
+
+
 def test_layers_point_one_way():
     graph = _graph()
     for name, targets in graph.items():
-        if name.startswith("sim"):
+        if name in ARRAY:
             assert not any(t.startswith("pfman") for t in targets), (name, targets)
+        if name.startswith("pfman") and name != "pfman.render_cli":   # the CLI is on top
+            assert not any(t.startswith("sim") and t not in ARRAY for t in targets), \
+                (name, targets)
         if name != "pfman.__main__":
             assert "pfman.cli" not in targets or name == "pfman.cli", (name, targets)
     assert not any(t.startswith("sim.execute") for t in graph["sim.isa"])
