@@ -11,7 +11,7 @@ fork pool (see build); the output is the same for every N.
 
 Every number written is the same on every CPU, OpenBLAS kernel, thread count and numpy
 2.x version: no BLAS/LAPACK, no numpy transcendental function and no order-dependent
-reduction lies on the way to it (fitting.reference, fitting.linalg, measure.exact_sum,
+reduction lies on the way to it (fixedfloat.reference.series, fitting.linalg, measure.exact_sum,
 fitting.pcg64; tests/fitting/test_machine_independence.py runs --check under several
 OpenBLAS kernels).
 

@@ -2,7 +2,7 @@
 
 The float64 minimax fit is expressed in this basis because it is well conditioned;
 the published coefficients are monomial (Horner) coefficients in the same variable.
-Machine-independent: the nodes use fitting.reference.cos_pi (not np.cos), the basis
+Machine-independent: the nodes use fixedfloat.reference.series.cos_pi (not np.cos), the basis
 elementwise recurrences, and the conversion to monomials is exact (Fractions), each monomial
 coefficient rounded once to float64.
 """
@@ -10,7 +10,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .reference import cos_pi
+from fixedfloat.reference.series import cos_pi
 
 
 def to_unit(t, a, b):

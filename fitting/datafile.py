@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .forms import FORMS
-from .reference import log2 as ref_log2
+from fixedfloat.reference.series import log2 as ref_log2
 
 PATH = Path(__file__).resolve().parent.parent / "mathlib" / "polynomials.json"
 F32 = np.float32

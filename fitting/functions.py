@@ -28,13 +28,13 @@ Reductions assumed (mathlib implements them; the kernel sees only the reduced ar
             (a hi/lo result), which binary32 Horner cannot give; mathlib owns that path.
   sqrt      needs no polynomial.
 
-References: fitting.reference (deterministic float64 series, the same bits on every CPU),
+References: fixedfloat.reference.series (deterministic float64 series, the same bits on every CPU),
 not numpy's np.sin & co. (whose last bits depend on the CPU); ``derivative`` is fit_f's, for
 the Hermite (fast) variants.
 """
 import numpy as np
 
-from . import reference as ref
+from fixedfloat.reference import series as ref
 from .ulp import is_power_of_two
 
 F32 = np.float32

@@ -1,4 +1,4 @@
-"""Precision of every ``mathlib`` function and variant against numpy float64.
+"""Precision of every ``mathlib`` function and variant against a deterministic float64 reference.
 
 For each name in ``mathlib.FUNCTIONS`` and each variant ("exact", "fast") two sweeps:
 
@@ -17,7 +17,8 @@ For each name in ``mathlib.FUNCTIONS`` and each variant ("exact", "fast") two sw
               same program minus the Payne-Hanek reduction whose result those lanes discard
               (k = 0, u = x; same bits, tests/mathlib/test_trig.py), ~30x faster.
 
-Errors, all with numpy float64 on the same binary32 inputs as the reference:
+Errors, all against ``fixedfloat.reference.libm`` (float64, within 4 float64 ulps of the
+exact value, the same bits on every CPU) on the same binary32 inputs:
 
 * ``max_ulp``/``mean_ulp``: distance in ulps (number of binary32 steps) between the result
   and the reference rounded to binary32 -- 0 for a correctly rounded result, so "<= 1 ulp"
@@ -43,8 +44,9 @@ from pathlib import Path
 
 import numpy as np
 
+from fixedfloat.reference import libm
 from fixedfloat.verify.math_measure import (REFERENCES, TWO_ARGS, bits_of, errors, evaluate,
-                                            reduced_domains, reference)
+                                            reduced_domains, reference, rel_bits)
 
 F32 = np.float32
 DENSE = 1 << 17            # inputs per dense sweep
@@ -90,7 +92,7 @@ def _pow_inputs(n: int, rng):
     x = np.concatenate([_bits_uniform(rng, max(lo, TINY), hi, n // 3),
                         rng.uniform(0.5, 2.0, n // 3).astype(F32)])
     with np.errstate(divide="ignore"):
-        y = (rng.uniform(-149, 127, x.size) / np.log2(x.astype(np.float64))).astype(F32)
+        y = (rng.uniform(-149, 127, x.size) / libm.log2(x.astype(np.float64))).astype(F32)
     ok = np.isfinite(y)
     x, y = x[ok], y[ok]
     k = n - x.size
@@ -133,8 +135,7 @@ class _Acc:
         self.max_rel = max(self.max_rel, float(e["rel"].max()))
 
     def row(self):
-        bits = None if self.max_rel == 0 else (-math.log2(self.max_rel) if math.isfinite(self.max_rel)
-                                               else 0.0)
+        bits = rel_bits(self.max_rel)
         return {"max_ulp": self.max_ulp, "mean_ulp": self.sum / max(self.n, 1),
                 "max_ulp_f64": self.max_f64, "max_rel": self.max_rel, "rel_bits": bits,
                 "argmax": self.arg, "inputs": self.n}
@@ -225,7 +226,7 @@ def _fmt(v, spec="{:.3g}"):
 
 def markdown(data: dict) -> str:
     lines = [
-        "# Precision of the math library (binary32, against numpy float64)",
+        "# Precision of the math library (binary32, against a deterministic float64 reference)",
         "",
         "ulp = binary32 steps between our result and the float64 reference rounded to "
         "binary32 (0 = correctly rounded); ulp vs f64 = |y - f| / ulp(f) unrounded "
@@ -279,8 +280,8 @@ def write(out_dir, data: dict) -> None:
         args = inputs(name, sweep, PLOT_N, rng)
         f = reference(name, args)
         xs = args[0] if name not in TWO_ARGS else (
-            np.arctan2(args[0], args[1]) if name == "atan2"
-            else args[1].astype(np.float64) * np.log2(np.abs(args[0].astype(np.float64))))
+            libm.atan2(args[0], args[1]) if name == "atan2"
+            else args[1].astype(np.float64) * libm.log2(np.abs(args[0].astype(np.float64))))
         xlabel = {"atan2": "atan2(y, x)", "pow": "y log2|x|"}.get(name, "x")
         fig, axes = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
         for ax, variant in zip(axes, ("exact", "fast")):

@@ -2,7 +2,8 @@
 
 Kinds: ``ops`` (IEEE + - * / sqrt: engine against an independent reference or against the
 other engine), ``fixed`` (Fixed ops and casts against the Fraction reference), ``math``
-(mathlib functions over every binary32 of a domain against numpy float64).  A campaign is a
+(mathlib functions over every binary32 of a domain against the float64 references of
+``fixedfloat.reference.libm``).  A campaign is a
 JSON-able spec (``campaign.py``); ``run`` cuts it into deterministic chunks
 (``chunking.py``), runs them in this process, on local processes or on dask.distributed
 (``backends.py``), checkpoints each result (``checkpoint.py``) and merges them in chunk order

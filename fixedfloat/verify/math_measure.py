@@ -1,8 +1,9 @@
-"""The error measure of mathlib's functions against numpy float64 (shared by the ``math``
+"""The error measure of mathlib's functions against a float64 reference (shared by the ``math``
 campaigns and ``reports.precision``).
 
-On binary32 inputs ``x`` the reference is numpy's float64 function on ``x`` (exact inputs,
-float64 results): ``errors(y, f)`` gives, per input,
+On binary32 inputs ``x`` the reference is ``fixedfloat.reference.libm``'s float64 function on
+``x`` (exact inputs; results within 4 float64 ulps of the exact value and the same bits on
+every CPU, unlike numpy's np.sin & co.): ``errors(y, f)`` gives, per input,
 
 * ``ulp``: binary32 steps between the result and the reference rounded to binary32 (0 =
   correctly rounded); NaN matches NaN, +-inf match; a NaN against a number is infinite;
@@ -21,15 +22,12 @@ import math
 import numpy as np
 
 import fixedfloat as ff
+from fixedfloat.reference import libm, series
 
 F32 = np.float32
 BIG = float(np.finfo(F32).max)
 
-REFERENCES = {
-    "sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin, "acos": np.arccos,
-    "atan": np.arctan, "atan2": np.arctan2, "exp": np.exp, "exp2": np.exp2, "log": np.log,
-    "log2": np.log2, "pow": np.power, "sqrt": np.sqrt,
-}
+REFERENCES = libm.REFERENCES
 TWO_ARGS = ("atan2", "pow")
 
 
@@ -88,6 +86,13 @@ def errors(y: np.ndarray, f: np.ndarray) -> dict:
     return {"ulp": ulp, "ulp_f64": frac, "rel": rel}
 
 
+def rel_bits(max_rel: float):
+    """-log2(max_rel): None for 0, 0.0 for an infinite error (the deterministic log2)."""
+    if max_rel == 0:
+        return None
+    return -series.log2(max_rel) if math.isfinite(max_rel) else 0.0
+
+
 def faithful(y: np.ndarray, f: np.ndarray) -> np.ndarray:
     """Whether each binary32 y is a faithful rounding of the float64 f (NaN for NaN)."""
     y = np.asarray(y, dtype=F32)
@@ -117,6 +122,6 @@ def evaluate_reduced(name: str, variant: str, x) -> np.ndarray:
 
 
 def reference(name: str, args) -> np.ndarray:
-    """numpy float64's function on the (binary32) arguments."""
+    """The deterministic float64 reference on the (binary32) arguments."""
     with np.errstate(all="ignore"):
-        return REFERENCES[name](*(a.astype(np.float64) for a in args))
+        return REFERENCES[name](*(np.asarray(a).astype(np.float64) for a in args))

@@ -1,5 +1,6 @@
 """Campaign kind ``math``: a mathlib function x variant on every binary32 of its reduced
-domain (or of a given ``interval``), measured against numpy float64 (``math_measure``).
+domain (or of a given ``interval``), measured against the deterministic float64 reference
+(``math_measure``).
 
 A task's row: ``max_ulp`` / ``mean_ulp`` against the reference rounded to binary32,
 ``max_ulp_f64`` against the unrounded float64, ``max_rel`` / ``rel_bits``, ``argmax`` (the
@@ -120,7 +121,7 @@ def merge_task(spec, task, results) -> dict:
         if float(r["max_ulp"]) > max_ulp or arg is None:
             max_ulp, arg = float(r["max_ulp"]), r["argmax"]
     max_rel = max(r["max_rel"] for r in results)
-    bits = None if max_rel == 0 else (-math.log2(max_rel) if math.isfinite(max_rel) else 0.0)
+    bits = M.rel_bits(max_rel)
     hist = np.sum([r["histogram"] for r in results], axis=0).tolist()
     worst = sorted((w for r in results for w in r["worst"]),
                    key=lambda w: (-w["ulp_f64"], -float(w["ulp"]), w["case"]))[:spec["worst"]]

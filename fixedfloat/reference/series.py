@@ -1,8 +1,13 @@
-"""Deterministic float64 references for the fitted kernels, on their reduced domains.
+"""Deterministic float64 series for the elementary functions, on the kernels' reduced domains.
+
+Used by ``python -m fitting`` (the references the kernels are fitted to) and, through
+``fixedfloat.reference.libm`` (the full-domain references built on these with exact or
+error-free argument reductions), by the precision report and the ``math`` verification
+campaigns.  They share no code with mathlib, the code they measure.
 
 Why not numpy's np.sin, np.arctan, ...: their last bits depend on the CPU (numpy runs SVML /
-AVX-512 code on some machines and other code elsewhere), and every number ``python -m
-fitting`` writes must be the same on every machine, BLAS kernel and numpy version.  The
+AVX-512 code on some machines and other code elsewhere), and every number the project
+writes must be the same on every machine, BLAS kernel and numpy version.  The
 functions here evaluate truncated Taylor (or atanh) series whose coefficients are exact
 rationals rounded once to float64 (``float(Fraction)`` is correctly rounded), using only
 elementwise IEEE float64 ``+ - * /`` -- correctly rounded on every CPU; numpy never fuses
@@ -13,12 +18,12 @@ Truncation: a lane's number of terms is a function of the binade of its own seri
 only (``_Series.terms``), chosen so that the omitted tail is below 2^-62 of the result; tiny
 arguments need few terms, which keeps exhaustive sweeps (mostly tiny binary32 inputs) cheap.
 Rounding: within 2.5 float64 ulps (measured against exact fixed-point evaluation on 2,000+
-points each, tests/fitting/test_reference.py: sin 0.68, cos 0.93, tan 1.9, arcsin 0.53,
-arctan 1.9, exp2 1.07, log1p 1.6, log2_1p 2.4); as a reference for binary32 errors (ulps of
+points each, tests/reference/test_series.py: sin 0.68, cos 0.93, tan 1.9, arcsin 0.53,
+arctan 1.9, exp2 1.07, exp 1.1, log1p 1.6, log2_1p 2.4); as a reference for binary32 errors (ulps of
 2^-23) that is below 2^-28 ulp32.
 
 Domains (not checked on the hot path; tests cover them): sin, cos, tan |x| <= 0.8; arcsin
-|x| <= 0.5; arctan |x| <= 1; exp2 |x| <= 0.5; log1p, log2_1p v in [-0.3, 0.42] (u = 1 + v
+|x| <= 0.5; arctan |x| <= 1; exp2 |x| <= 0.5; exp |x| <= 0.36; log1p, log2_1p v in [-0.3, 0.42] (u = 1 + v
 in [0.7, 1.42]); cos_pi t in [0, 1]; log2 of any positive finite float64 (scalar).
 """
 from __future__ import annotations
@@ -92,29 +97,31 @@ class _Series:
         """Terms kept for |v| < 2^e (e the binade exponent of |v| plus one)."""
         return self._terms[min(e, self._top)] if e > self._floor else 0
 
-    def value(self, v: np.ndarray, n: int | None = None) -> np.ndarray:
-        """The series at v (float64 array); ``n`` fixes the number of terms for every lane
-        (otherwise each lane keeps ``terms`` of its own binade)."""
+    def value(self, v: np.ndarray, n: int | None = None, head: bool = True) -> np.ndarray:
+        """The series at v (float64 array of finite values); ``n`` fixes the number of terms
+        for every lane (otherwise each lane keeps ``terms`` of its own binade); ``head=False``
+        leaves out the leading v (odd) or 1 (``one``): the small remainder alone, rounded
+        relative to itself."""
         v = np.asarray(v, dtype=F64)
         if v.size == 0:
             return np.empty_like(v)
         if n is not None:
-            return self._eval(v, n, None)
+            return self._eval(v, n, None, head)
         a = np.abs(v)
         lo, hi = _binade(float(a.min())), _binade(float(a.max()))
         n_lo, n_hi = self.terms(lo), self.terms(hi)
         if n_lo == n_hi:                 # terms() is monotone: every lane needs n_hi
-            return self._eval(v, n_hi, None)
+            return self._eval(v, n_hi, None, head)
         field = (a.view(np.uint64) >> np.uint64(52)) & _EXP_FIELD
         e = np.maximum(field.astype(np.int64) - 1022, lo)
         n_lane = np.array([self.terms(x) for x in range(lo, hi + 1)])[e - lo]
-        return self._eval(v, n_hi, (n_lane, n_lo))
+        return self._eval(v, n_hi, (n_lane, n_lo), head)
 
-    def _eval(self, v, n, per_lane):
+    def _eval(self, v, n, per_lane, with_head=True):
         """Horner with n terms; ``per_lane`` = (n_lane, n_lo): a lane with n_lane < k sees
         c[k] = 0, which gives exactly the bits of its own shorter Horner (0 * u + 0 = 0 until
         its first coefficient, then 0 * u + c = c)."""
-        head = v if self.kind == "odd" else np.ones_like(v)
+        head = (v if self.kind == "odd" else np.ones_like(v)) if with_head else np.zeros_like(v)
         if n == 0:
             return head.copy()
         u = v * v if self.squared else v
@@ -132,7 +139,7 @@ class _Series:
         p *= u                      # sum_{k>=1} c_k u^k
         if self.kind == "odd":
             p *= v
-        return head + p
+        return head + p if with_head else p
 
 
 def _binade(a: float) -> int:
@@ -155,6 +162,8 @@ _ATAN = _Series([0] + [Fraction((-1) ** k, 2 * k + 1) for k in range(1, 61)], "o
                 lambda k, X: X ** (2 * k) / (2 * k + 1) / Fraction(1, 2), Fraction(9, 64))
 _EXP2 = _Series([0] + [LN2 ** k / factorial(k) for k in range(1, 61)], "one", False,
                 lambda k, X: 2 * (X * LN2) ** k / factorial(k) / Fraction(7, 10), 0.5)
+_EXP = _Series([0] + [Fraction(1, factorial(k)) for k in range(1, 61)], "one", False,
+               lambda k, X: 2 * X ** k / factorial(k) / Fraction(69, 100), Fraction(36, 100))
 # ln(1 + v) = 2 atanh(s), s = v / (2 + v):  2 (s + s^3/3 + s^5/5 + ...)
 _ATANH = _Series([0] + [Fraction(1, 2 * k + 1) for k in range(1, 61)], "odd", True,
                  lambda k, X: 2 * X ** (2 * k) / (2 * k + 1), Fraction(9, 50))
@@ -224,10 +233,20 @@ def exp2(x):
     return _EXP2.value(x)
 
 
+def exp(x):
+    """e^x, |x| <= 0.36."""
+    return _EXP.value(x)
+
+
 def log1p(v):
     """ln(1 + v), v in [-0.3, 0.42]: 2 atanh(v / (2 + v))."""
     v = np.asarray(v, dtype=F64)
     return 2.0 * _ATANH.value(v / (2.0 + v))
+
+
+def atanh_tail(s):
+    """atanh(s) - s = s^3/3 + s^5/5 + ..., |s| <= 0.18, rounded relative to itself (not to s)."""
+    return _ATANH.value(np.asarray(s, dtype=F64), head=False)
 
 
 _INV_LN2_2 = float(2 / LN2)

@@ -1,4 +1,4 @@
-"""fitting.reference: deterministic float64 references, against exact evaluation.
+"""fixedfloat.reference.series: deterministic float64 series, against exact evaluation.
 
 The "exact" values are series summed in Python integers in fixed point with 1500 fractional
 bits (an absolute error below 2^-1490, far below a float64 ulp of any nonzero result here),
@@ -11,7 +11,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from fitting import reference as R
+from fixedfloat.reference import series as R
 
 S = 1500
 ONE = 1 << S
