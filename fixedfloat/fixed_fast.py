@@ -13,6 +13,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from . import fixed_wide
 from .fixed_format import FixedFormat
 from .rounding import round_shift_right
 
@@ -29,6 +30,8 @@ def wide(raw: np.ndarray, bits_needed: int) -> np.ndarray:
 def to_raw(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
     """Store exact in-range integers as the format's raw dtype."""
     if fmt.size == 64 and not fmt.signed:
+        if isinstance(v, np.ndarray) and v.dtype in (np.int64, np.uint64):
+            return v.astype(np.uint64, copy=False)      # in-range values are >= 0
         return np.asarray(v, dtype=object).astype(np.uint64)
     return np.asarray(v).astype(np.int64, copy=False)
 
@@ -99,8 +102,17 @@ def saturate(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
     return np.clip(v, fmt.min_raw, fmt.max_raw)
 
 
+def _int64_ok(lo: int, hi: int) -> bool:
+    return -(1 << 62) <= lo and hi < (1 << 62)
+
+
 def cast(a, fa: FixedFormat, out: FixedFormat, rounding: str, overflow: str) -> np.ndarray:
     """Raw ``a`` of format ``fa`` in format ``out``."""
+    s = fa.exp - out.exp
+    if rounding == "down" and overflow == "wrap" and a.dtype != object and not (
+            _int64_ok(fa.min_raw, fa.max_raw) and (s >= 0 or _int64_ok(fa.min_raw << -s,
+                                                                       fa.max_raw << -s))):
+        return fixed_wide.to_format(fixed_wide.limbs(a), s, out)   # exact, no objects
     return finish(ints(a, fa.min_raw, fa.max_raw), fa.min_raw, fa.max_raw, fa.exp, out,
                   rounding, overflow)
 
@@ -131,6 +143,11 @@ def _add_ranges(fa: FixedFormat, fb: FixedFormat, sign: int):
 
 def add(a, fa, b, fb, out, sign=1):
     e, sa, sb, lo, hi, wlo, whi = _add_ranges(fa, fb, sign)
+    if not _int64_ok(wlo, whi) and sa < 64 and sb < 64 and a.dtype != object and b.dtype != object:
+        x = fixed_wide.shl(*fixed_wide.limbs(a), sa)
+        y = fixed_wide.shl(*fixed_wide.limbs(b), sb)
+        v = fixed_wide.add(x, y if sign > 0 else fixed_wide.neg(y))
+        return fixed_wide.to_format(v, e - out.exp, out)        # floor + wrap, as finish
     x = ints(a, wlo, whi)
     y = ints(b, wlo, whi)
     if sa:
@@ -153,6 +170,9 @@ def absolute(a, fa, out):
 def mul(a, fa, b, fb, out):
     corners = [x * y for x in (fa.min_raw, fa.max_raw) for y in (fb.min_raw, fb.max_raw)]
     lo, hi = min(corners), max(corners)
+    if (not (-(1 << 63) <= lo and hi < (1 << 63)) and a.dtype != object and b.dtype != object
+            and (fa.signed or fb.signed or fa.size + fb.size < 128)):
+        return fixed_wide.to_format(fixed_wide.mul(a, b), fa.exp + fb.exp - out.exp, out)
     return finish(ints(a, lo, hi) * ints(b, lo, hi), lo, hi, fa.exp + fb.exp, out, fresh=True)
 
 
