@@ -346,12 +346,33 @@ def _f64_to_f32(v, mode, ftz):
     return y
 
 
+def _round_to_odd53(raw) -> np.ndarray:
+    """|raw| (int64 or uint64) rounded to 53 significant bits *to odd* (truncated, the last
+    kept bit ORed with "any dropped bit was 1"), signed, as exact float64 values.  Rounding
+    that once more to binary32 (24 bits, or fewer when subnormal: 53 >= 24 + 2) in any mode
+    gives the correct rounding of raw itself (Boldo & Melquiond, "Emulation of FMA and
+    correctly rounded sums: proved algorithms using rounding to odd", 2008)."""
+    if raw.dtype == U64:
+        m, neg = raw, None
+    else:
+        r = raw.astype(I64, copy=False)
+        m, neg = np.abs(r).view(U64), r < 0            # |-2^63| = 2^63 is right in uint64
+    e = (m.astype(np.float64).view(U64) >> U64(52)).astype(I64) - 1023   # ~bit length - 1
+    sh = np.maximum(e - 52, 0).astype(U64)
+    t = m >> sh
+    t |= ((t << sh) != m).astype(U64)                  # the sticky bit
+    v = np.ldexp(t.astype(np.float64), sh.astype(np.int32))             # exact
+    return v if neg is None else np.where(neg, -v, v)
+
+
 def _native_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
-    v = raw.astype(np.float64)                  # exact for |raw| < 2**53
+    wide = src.size > 53 and dst != FLOAT64
+    # exact for |raw| < 2**53; wider binary32-bound values rounded to odd (exact after)
+    v = _round_to_odd53(raw) if wide else raw.astype(np.float64)
     if src.exp:
         v *= 2.0 ** -src.exp                    # exact: stays in the normal range
     bad = None
-    if src.size > 53:
+    if src.size > 53 and not wide:
         bad = ~(np.abs(v) < 2.0 ** (53 - src.exp))
         if not bad.any():
             bad = None

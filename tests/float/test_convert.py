@@ -129,6 +129,34 @@ def Fixed_from_raw(raw, fx):
     return ff.Fixed.from_raw(raw, fx)
 
 
+@pytest.mark.parametrize("fx", [FixedFormat(64, 61), FixedFormat(62, 61), FixedFormat(64, 0, False),
+                                FixedFormat(57, 90), FixedFormat(64, 63)], ids=str)
+def test_from_wide_fixed_near_ties_vs_fraction(fx):
+    """Fixed values of 54..64 significant bits (the fast engine rounds them to odd at 53 bits,
+    then to binary32): exact binary32 midpoints and their neighbours +-1, +-2^29 raw units,
+    in every mode, against the Fraction reference."""
+    rng = np.random.default_rng(fx.size + fx.exp)
+    top = fx.size - (1 if fx.signed else 0)
+    raws = []
+    for _ in range(120):
+        L = int(rng.integers(54, top + 1))                 # significant bits of the raw value
+        sig = int(rng.integers(1 << 23, 1 << 24))
+        mid = ((2 * sig + 1) << (L - 25))                   # a binary32 midpoint, L bits
+        for d in (0, 1, -1, 1 << 29, -(1 << 29), int(rng.integers(0, 1 << (L - 25)))):
+            v = mid + d
+            if v <= fx.max_raw:
+                raws.append(v)
+                if fx.signed:
+                    raws.append(-v)
+    raw = np.array(raws, dtype=object).astype(np.uint64 if not fx.signed else np.int64)
+    x = Fixed_from_raw(raw, fx)
+    vals = x.to_fractions()
+    for mode in MODES:
+        got = Float.from_fixed(x, FLOAT32, rounding=mode).bits
+        for i in range(len(raws)):
+            assert int(got[i]) == R.encode(vals[i], _rfmt(FLOAT32), mode), (mode, raws[i])
+
+
 # -- ldexp / frexp -----------------------------------------------------------------
 @pytest.mark.parametrize("fmt", [FLOAT32, FLOAT16, BFLOAT16, FloatFormat(4, 3), FLOAT64],
                          ids=lambda f: f.name)
