@@ -7,7 +7,7 @@ import importlib
 import json
 from pathlib import Path
 
-MODULES = ("bench_fixed", "bench_float", "bench_brick", "bench_frame")
+MODULES = ("bench_fixed", "bench_float", "bench_math", "bench_brick", "bench_frame")
 
 
 def main(argv=None) -> int:

@@ -28,6 +28,13 @@ Reductions assumed (mathlib implements them; the kernel sees only the reduced ar
             (a hi/lo result), which binary32 Horner cannot give; mathlib owns that path.
   sqrt      needs no polynomial.
 
+Term counts: the search takes the fewest terms whose binary32 evaluation meets 1 ulp.  The
+exact kernels mathlib evaluates in fixed point (sin, cos, tan, asin, atan_r, exp2, ln, log2:
+mathlib/fixed_kernels.py, mathlib/exponential.py) have no binary32 rounding to hide their
+approximation error, so their searches start where it is <= 2^-30 with binary32 coefficients
+(``n_min``; measured: sin 4 terms 1.6e-10, tan 8 1.2e-10, asin 6 2.9e-10, atan_r 6 2.8e-10,
+ln 10 7.7e-10; cos 3, exp2 7 and log2 11 already are), in the one form mathlib implements.
+
 References: fixedfloat.reference.series (deterministic float64 series, the same bits on every CPU),
 not numpy's np.sin & co. (whose last bits depend on the CPU); ``derivative`` is fit_f's, for
 the Hermite (fast) variants.
@@ -118,24 +125,24 @@ def _ln_of_u(u):
 
 
 SPECS = [
-    Spec("sin", ref.sin, ref.sin, ref.d_sin, -PI4_UP, PI4_UP, ["odd", "oddc"], "oddc", 3,
-         symmetric=True, n_max=5, below=_tiny_below),
+    Spec("sin", ref.sin, ref.sin, ref.d_sin, -PI4_UP, PI4_UP, ["odd"], "oddc", 3,
+         symmetric=True, n_min=4, n_max=5, below=_tiny_below),
     Spec("cos", ref.cos, ref.cos, ref.d_cos, -PI4_UP, PI4_UP, ["cosw", "even1"], "even", 3,
          symmetric=True, n_max=6, below=_one_below_nonzero),
     Spec("tan", ref.tan, ref.tan, ref.d_tan, -PI4_UP, PI4_UP, ["odd"], "oddc", 3,
-         symmetric=True, n_min=5, n_max=12),
+         symmetric=True, n_min=8, n_max=8),
     Spec("asin", ref.arcsin, ref.arcsin, ref.d_arcsin, -0.5, 0.5, ["odd"], "oddc", 3,
-         symmetric=True, n_min=3, n_max=9),
+         symmetric=True, n_min=6, n_max=9),
     Spec("atan", ref.arctan, ref.arctan, ref.d_arctan, -1.0, 1.0, ["odd"], "oddc", 3,
          symmetric=True, n_min=6, n_max=14, below=_tiny_below),
     Spec("atan_r", ref.arctan, ref.arctan, ref.d_arctan, -0.5, 0.5, ["odd"], "oddc", 3,
-         symmetric=True, n_min=3, n_max=8, below=_tiny_below),
+         symmetric=True, n_min=6, n_max=8, below=_tiny_below),
     Spec("exp2", ref.exp2, ref.exp2, ref.d_exp2, -0.5, 0.5, ["one", "poly"], "poly", 4,
          n_min=5, n_max=8, below=_one_below_negative),
     Spec("log2", _log2_of_u, ref.log2_1p, ref.d_log2_1p, LOG_LO, LOG_HI, ["x15_xp", "x_xp"],
          "xp", 4, shift=1.0, n_min=6, n_max=11),
-    Spec("ln", _ln_of_u, ref.log1p, ref.d_log1p, LOG_LO, LOG_HI, ["x_x2p", "xp"], "xp", 4,
-         shift=1.0, n_min=6, n_max=10),
+    Spec("ln", _ln_of_u, ref.log1p, ref.d_log1p, LOG_LO, LOG_HI, ["x_x2p"], "xp", 4,
+         shift=1.0, n_min=10, n_max=10),
 ]
 
 BY_NAME = {s.name: s for s in SPECS}

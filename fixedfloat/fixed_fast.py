@@ -73,7 +73,10 @@ def finish(v: np.ndarray, lo: int, hi: int, e: int, out: FixedFormat,
     (skipped when the range already fits).  ``fresh=True``: ``v`` is a
     temporary the caller owns and may be overwritten."""
     s = e - out.exp
-    if s > 0:
+    if s > 0 and rounding == "down" and v.dtype != object:
+        v = v >> np.int64(s)                     # floor: round_shift_right's "down", one pass
+        lo, hi = lo >> s, hi >> s
+    elif s > 0:
         v = round_shift_right(v, s, rounding)
         lo, hi = lo >> s, (hi >> s) + (0 if rounding == "down" else 1)
     elif s < 0:
@@ -82,7 +85,7 @@ def finish(v: np.ndarray, lo: int, hi: int, e: int, out: FixedFormat,
             v = v.astype(object)
         v = v * (1 << -s)
     if not (out.min_raw <= lo and hi <= out.max_raw):
-        v = wrap(v, out, inplace=fresh and s == 0) if overflow == "wrap" else saturate(v, out)
+        v = wrap(v, out, inplace=fresh or s != 0) if overflow == "wrap" else saturate(v, out)
     return to_raw(v, out)
 
 
@@ -180,6 +183,10 @@ def div(a, fa, b, fb, out):
     """Quotient ``trunc(a / b)`` at ``out.exp``, wrapping; ``x/0`` saturates."""
     # a/b = (A / B) * 2**(eb - ea); at out.exp: Q = trunc(A * 2**(out.exp - ea + eb) / B)
     s = out.exp - fa.exp + fb.exp
+    if (fa.size - fa.signed + max(s, 0) <= _SAFE_BITS
+            and fb.size - fb.signed + max(-s, 0) <= _SAFE_BITS
+            and out.max_raw < (1 << 63) and a.dtype != object and b.dtype != object):
+        return _div_int64(a.astype(np.int64), b.astype(np.int64), s, out)
     bits = fa.size + max(s, 0) + fb.size + 2
     A = wide(a, bits)
     B = wide(b, bits)
@@ -194,6 +201,17 @@ def div(a, fa, b, fb, out):
     q = wrap(q, out)
     sat = np.where(A >= 0, np.array(out.max_raw, dtype=object), np.array(out.min_raw, dtype=object))
     q = np.where(zero, sat, q.astype(object))
+    return to_raw(q, out)
+
+
+def _div_int64(A, B, s, out):
+    """``div`` when the scaled dividend and divisor fit int64 (the same rules)."""
+    num, den = (A << np.int64(s), B) if s >= 0 else (A, B << np.int64(-s))
+    zero = den == 0
+    q = np.abs(num) // np.abs(np.where(zero, 1, den))
+    q = np.where((num < 0) != (den < 0), -q, q)
+    q = wrap(q, out)
+    q = np.where(zero, np.where(A >= 0, np.int64(out.max_raw), np.int64(out.min_raw)), q)
     return to_raw(q, out)
 
 
@@ -218,7 +236,7 @@ def mod(a, fa, b, fb, out):
 def sqrt(a, fa, out):
     """``floor(sqrt(a))`` at ``out.exp``; negative inputs give 0."""
     e2 = 2 * out.exp
-    x = wide(a, _bits(fa) + 1)
+    x = wide(a, fa.size - fa.signed + max(e2 - fa.exp, 0))       # the scaled radicand's bits
     x = np.where(x < 0, 0, x)
     x = x * (1 << (e2 - fa.exp))
     flat = x.reshape(-1)
@@ -264,6 +282,14 @@ def minmax(a, fa, b, fb, out, take_max):
 
 def shift(a, fa, k, left):
     """Raw shift within the format: ``a << k`` wraps, ``a >> k`` floors."""
+    if a.dtype != object:                        # int64 / uint64: shifts are exact mod 2^64
+        x = a if a.dtype == np.uint64 else a.astype(np.int64, copy=False)
+        if left:
+            v = x << x.dtype.type(k) if k < 64 else np.zeros_like(x)
+            return fixed_wide.wrap_low(v.view(np.uint64), fa)
+        if k >= 64:
+            return (x >> x.dtype.type(63)) >> x.dtype.type(1) if x.dtype == np.int64 else np.zeros_like(x)
+        return x >> x.dtype.type(k)
     x = wide(a, fa.size + 1 + (k if left else 0))
     if left:
         return to_raw(wrap(x * (1 << k), fa), fa)

@@ -328,11 +328,13 @@ def _ftz_mul32(p, q):
     operand, as the float32 multiply does; invalid (0 * inf) gives the default NaN."""
     with np.errstate(all="ignore"):
         x, y = p.view(np.float32), q.view(np.float32)
-        x = np.where(np.abs(x) < _TINY32, np.copysign(np.float32(0), x), x)
-        y = np.where(np.abs(y) < _TINY32, np.copysign(np.float32(0), y), y)
+        x, y = (np.where(t, np.copysign(np.float32(0), v), v) if t.any() else v
+                for v, t in ((x, np.abs(x) < _TINY32), (y, np.abs(y) < _TINY32)))
         prod = x.astype(np.float64) * y.astype(np.float64)
         r = prod.astype(np.float32)
-        r = np.where(np.abs(prod) < _FTZ32_KEEP, np.copysign(np.float32(0), r), r)
+        tiny = np.abs(prod) < _FTZ32_KEEP
+        if tiny.any():                          # (the where only where some lane needs it)
+            r = np.where(tiny, np.copysign(np.float32(0), r), r)
     return r.view(p.dtype)
 
 

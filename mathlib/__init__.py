@@ -21,7 +21,7 @@ DOMAINS: dict = {}
 __all__ = ["FUNCTIONS", "DOMAINS", "VARIANTS", "check_variant", "evaluate", "kernel"]
 
 for _m in (importlib.import_module(f".{_name}", __name__)
-           for _name in ("trig", "inverse_trig", "exponential", "shading")):
+           for _name in ("trig", "inverse_trig", "arctan", "exponential", "shading")):
     FUNCTIONS.update(_m.FUNCTIONS)
     DOMAINS.update(_m.DOMAINS)
     for _name in _m.__all__:

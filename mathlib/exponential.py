@@ -15,19 +15,15 @@ cannot change the final bits) it runs as the cheaper flush-to-zero op (binary32 
 254 instead of 461 cycles), each case with its proof at the call; integer ops on the
 encodings replace float compares and conversions where they give the same lanes / values.
 
-exp2   k = round-half-even(x) (the shifter constant 1.5 2^23, ``_exp2_int_frac``), u = x - k
-       (exact, |u| <= 1/2),
-       2^x = ldexp(kernel_exp2(u), k).  ldexp rounds once, so overflow gives inf and the
-       subnormal range is rounded correctly.  x is first clamped to [-200, 200] (compare and
-       select, NaN kept); on the reduced domain |x| <= 1/2 the result is the kernel's bits.
-exp    the product t = x * log2(e) is formed in *fixed point*, the byte machine's cheap
-       extra precision: x (saturated to +-128) -> fixed<40,32>, times log2(e) as unsigned
-       fixed<40,39>, kept as fixed<48,39> (truncated; total |error| of t < 2^-31.9);
-       k = round-half-even(t), u = t - k exactly in fixed point, rounded once to binary32,
-       then exp(x) = ldexp(kernel_exp2(u), k).  The one rounding of u (|du| <= 2^-26 +
-       2^-31.9) adds at most 0.18 ulp to the kernel's 1.058 (polynomials.json, exhaustive):
-       < 1.5 ulps from the exact value, so at most 1 ulp from the correctly rounded one
-       (the binade edge at 1 aside, where du is tiny; measured: tests/mathlib).
+exp2   x in fixed point (fixed<48,39>, saturated), k = round-half-even(x), u = x - k exactly
+       (|u| <= 1/2), 2^x = ldexp(kernel_exp2(u), k) with the kernel evaluated in *fixed
+       point* and rounded once (``_exp2_fixed``; exact: faithful, 0.56 ulp before ldexp).
+       ldexp rounds once more only for subnormal results, which stay faithful; overflow
+       gives inf.
+exp    the product t = x * log2(e) is formed in fixed point, the byte machine's cheap extra
+       precision: x (saturated to +-128) -> fixed<40,32>, times log2(e) as unsigned
+       fixed<40,39>, kept as fixed<48,39> (truncated; total |error| of t < 2^-31.9, 0.03
+       ulp of the result), then as exp2 from t.
 log2   frexp gives x = m 2^e, m in [1/2, 1); if m < RN32(sqrt(2))/2 then u = 2m, e = e - 1,
        else u = m (u in [0x3f3504f3, 0x3fb504f2] ~ [sqrt(1/2), sqrt(2)), from the bits,
        exact); log2(x) = e + kernel_log2(u), the kernel and the sum evaluated in FIXED
@@ -67,8 +63,9 @@ import numpy as np
 
 import fixedfloat as ff
 
+from .bits import bits_as_fixed, is_nan as _is_nan
+from .fixed_kernels import fixed_coefficients, horner_fixed
 from .polynomial import as_float32, check_variant, const, evaluate, horner, kernel
-from .trig import bits_as_fixed
 
 __all__ = ["exp", "exp2", "log", "log2", "pow", "sqrt"]
 
@@ -96,7 +93,6 @@ def _rn32(q: Fraction) -> F32:
     return F32(Fraction(round(q * Fraction(2) ** e)) / Fraction(2) ** e)
 
 
-_LN2_32 = _rn32(_LN2)
 _K = 2 / _LN2                                           # log2(u) = K atanh(s)
 _K_HI = _rn32(_K)
 _K_LO = _rn32(_K - Fraction(float(_K_HI)))
@@ -151,41 +147,59 @@ _MAGIC = 1.5 * 2.0 ** 23          # RN(x + MAGIC) - MAGIC = round-half-even(x) f
 _MAGIC_BITS = 0x4B400000          # its encoding: RN(x + MAGIC) has the bits MAGIC_BITS + k
 
 
-def _exp2_int_frac(x: ff.Float):
-    """k = round-half-even(x) (Fixed, ldexp's format) and u = x - k (exact) for clamped x
-    (|x| <= 200; NaN lanes get a meaningless k, which ldexp ignores for a NaN).
+#: exact exp2/exp: t (= x, or x log2 e) in fixed point, u = t - k exact, the exp2 kernel
+#: evaluated in fixed point (``_exp2_fixed``)
+_T2_FMT = FX(48, 39)           # x for exp2, saturated to |x| < 256 (NaN -> 0)
+_UK_FMT = FX(32, 31)           # u truncated to 31 fraction bits: the kernel's argument
+_PK_FMT = FX(32, 30)           # Horner values and 1 + u P(u), |.| < 2
+_ONE_PK = ff.Fixed.from_raw(np.array(1 << 30), _PK_FMT)
 
-    The classic shifter constant: s = RN(x + 1.5 2^23) lies in [2^23, 2^24), whose ulp is 1,
-    so s = 1.5 2^23 + k with k the nearest-even integer to x; s - 1.5 2^23 = k exactly and
-    u = x - k exactly (|u| <= 1/2 is a multiple of ulp(x)).  k itself is read off s's
-    encoding by one integer subtract (bits(s) = 0x4B400000 + k): three float adds and a
-    byte-level subtract instead of a float-to-fixed and a fixed-to-float conversion, with
-    the same k and u bit for bit (round-half-even either way)."""
-    s = x + _c(_MAGIC)
-    k = ff.sub(bits_as_fixed(s), ff.Fixed.from_raw(np.array(_MAGIC_BITS), _U32), out=_K_FMT)
-    return k, x - (s - _c(_MAGIC))
+
+_EXP2_FORMS = {"exact": "one", "fast": "poly"}
+
+
+def _exp2_fixed(t: ff.Fixed, variant: str = "exact"):
+    """(2^u rounded once to binary32, k) with k = round-half-even(t), u = t - k in [-1/2, 1/2]
+    (exact, fixed<40,39>): the exp2 kernel of ``variant`` evaluated in fixed point (exact:
+    1 + u P(u); fast: P(u)).
+
+    u is truncated to 31 fraction bits (2^-31: 0.006 ulp of 2^u), P by Horner in
+    fixed<32,30> with the json coefficients rounded to 2^-30 and each product truncated
+    (Horner error <= 2^-30 (1 + 1/2 + 1/4 + ...) = 2^-29, coefficients <= 2^-30 |u|), and
+    1 + u P truncated to 2^-30: < 2^-28.4 absolute, 0.05 ulp of the result in [2^-1/2, 2^1/2],
+    on top of the kernel's approximation error (exact: 2^-32.5, ``fit.rounded_rel_f64``).  So
+    exact 2^u is within 0.56 ulp before ldexp, faithful; binary32 Horner gives 1.06
+    (``polynomials.json``).  fast: the fast kernel's own error (2^-10.7) dominates."""
+    form = _EXP2_FORMS[variant]
+    entry = kernel("exp2", variant)
+    if entry["form"] != form or float.fromhex(entry["shift"]) != 0:
+        raise ValueError(f"exp2/{variant} kernel has form {entry['form']!r}; the fixed-point "
+                         f"evaluation needs {form!r} without shift")
+    k = ff.cast(t, _K_FMT, rounding="half_even")
+    u = ff.cast(ff.sub(t, k, out=_U_FMT), _UK_FMT)
+    p = horner_fixed(fixed_coefficients("exp2", variant, _PK_FMT), u, _PK_FMT)
+    if variant == "exact":
+        p = ff.add(_ONE_PK, ff.mul(u, p, out=_PK_FMT), out=_PK_FMT)
+    return ff.from_fixed(p), k
 
 
 @_nearest
 def exp2(x, variant: str = "exact") -> ff.Float:
-    """2^x (see the module docstring; exact: <= 1 ulp on |x| <= 1/2, the kernel's bits).
+    """2^x (see the module docstring).
 
-    The kernel's multiplies flush to zero (``evaluate(..., ftz="all")``): exact here by the
-    Horner lemma (``mathlib.polynomial.check_ftz_horner``) and, for the exact kernel's last
-    step 1 + u*p, because a flushed u*p is below 2^-116 and 1 absorbs it either way."""
+    x in fixed<48,39> (rounded half-even, saturated: +-inf give k = +-256, hence inf / 0 from
+    ldexp; NaN -> 0, the NaN itself selected back), then ``_exp2_fixed`` (the variant's
+    kernel in fixed point) and one ldexp (exact for normal results, one more rounding for
+    subnormal ones: the first rounding is at most 1/4 of a subnormal ulp there, so an exact
+    result stays faithful)."""
     check_variant(variant)
-    x = _clamp_keep_nan(as_float32(x), -200.0, 200.0)
-    k, u = _exp2_int_frac(x)
-    return ff.ldexp(evaluate("exp2", variant, u, ftz="all"), k)
+    x = as_float32(x)
+    nan = _is_nan(x)
+    y, k = _exp2_fixed(x.to_fixed(_T2_FMT, rounding="half_even", overflow="saturate"), variant)
+    return ff.ldexp(ff.where(nan, x, y), k)              # ldexp quiets a NaN (k = 0 there)
 
 
 _U_FMT = FX(40, 39)              # |u| <= 1/2: u = t - k fits 1 sign + 39 fraction bits
-
-
-def _is_nan(x: ff.Float) -> np.ndarray:
-    """NaN lanes from the encoding: 2*bits (the sign shifted out) > 2*0x7f800000, an integer
-    shift and compare (cheaper than the float compare x != x; the same lanes)."""
-    return ff.shift(bits_as_fixed(x), 1, left=True) > 0xFF000000
 
 
 @_nearest
@@ -195,20 +209,15 @@ def exp(x, variant: str = "exact") -> ff.Float:
     x is converted to fixed<40,32> rounding half-even and saturating at +-128 (NaN -> 0):
     no other clamp is needed, as |t| <= 128 log2(e) < 185 fits fixed<48,39> and ldexp turns
     k = +-185 into inf / 0.  t = x * log2(e) with log2(e) rounded to unsigned fixed<40,39>,
-    truncated to fixed<48,39>; u = t - k, |u| <= 1/2, formed directly in fixed<40,39>
-    (exact) and rounded once to binary32.  Error of u: <= 2^-33 (x) * log2 e + 128 * 2^-40
-    (log2 e) + 2^-39 (truncation) < 2^-31.9, plus the rounding to binary32 (<= 2^-26):
-    <= 0.18 ulp of the result on top of the kernel's 1.058.  The kernel's multiplies flush
-    to zero: u is 0 or a multiple of 2^-39, so no operand or product is subnormal (and the
-    Horner lemma holds anyway): the same bits as IEEE multiplies."""
+    truncated to fixed<48,39>: error <= 2^-33 (x) * log2 e + 128 * 2^-40 (log2 e) + 2^-39
+    (truncation) < 2^-31.9, i.e. < 0.03 ulp of the result.  Then 2^t by ``_exp2_fixed`` (the
+    variant's kernel in fixed point; exact: faithful, as exp2's) and ldexp."""
     check_variant(variant)
     x = as_float32(x)
     nan = _is_nan(x)
     xf = x.to_fixed(_X_FMT, rounding="half_even", overflow="saturate")     # NaN -> 0
     t = ff.mul(xf, ff.Fixed.from_raw(np.array(_LOG2E_RAW), _LOG2E_FMT), out=_T_FMT)
-    k = ff.cast(t, _K_FMT, rounding="half_even")
-    u = ff.from_fixed(ff.sub(t, k, out=_U_FMT))
-    p = evaluate("exp2", variant, u, ftz="all")
+    p, k = _exp2_fixed(t, variant)
     return ff.ldexp(ff.where(nan, x, p), k)          # ldexp quiets a NaN lane (k = 0 there)
 
 
@@ -416,13 +425,18 @@ def _log2_hilo(ax: ff.Float):
     return _fast_two_sum(h, l0 + ll)
 
 
+_TL_FMT = FX(48, 47)           # tl, |tl| <= ulp(th) < 2^-16 for |th| <= 256
+
+
 def _exp2_hilo(th: ff.Float, tl: ff.Float) -> ff.Float:
-    """2^(th + tl) for |tl| <= ulp(th): exp2 kernel with a first-order correction."""
+    """2^(th + tl) for |tl| <= ulp(th): th (clamped to +-200: beyond, the result is inf or 0
+    either way) + tl (truncated to 2^-47) in fixed point, then ``_exp2_fixed`` (faithful) and
+    ldexp."""
     th = _clamp_keep_nan(th, -200.0, 200.0)
-    k, u1 = _exp2_int_frac(th)
-    u, ul = _two_sum(u1, tl)
-    p = evaluate("exp2", "exact", u)
-    return ff.ldexp(p + p * (ul * _c(_LN2_32)), k)
+    t = ff.add(th.to_fixed(_T2_FMT, rounding="half_even", overflow="saturate"),
+               tl.to_fixed(_TL_FMT, rounding="half_even", overflow="saturate"), out=_T2_FMT)
+    p, k = _exp2_fixed(t)
+    return ff.ldexp(p, k)
 
 
 def _is_int_odd(y: ff.Float):

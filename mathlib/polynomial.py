@@ -221,36 +221,6 @@ def _prepare(name, variant, u, ftz=False):
     return form, x, x2, horner(coefficients(name, variant), t, bool(ftz))
 
 
-# forms whose last op is  head + tail: the ops that make (head, tail)
-_PARTS = {
-    "one": lambda x, x2, p: (_ONE, x * p),
-    "x_xp": lambda x, x2, p: (x, x * p),
-    "x_x2p": lambda x, x2, p: (x, x2 * p),
-    "odd": lambda x, x2, p: (x, (x * x2) * p),
-    "even1": lambda x, x2, p: (_ONE, x2 * p),
-    "x15_xp": lambda x, x2, p: (_ONE_HALF * x, x * p),
-}
-
-
-def evaluate_parts(name: str, variant: str, u, ftz=False) -> tuple:
-    """(head, tail) with ``head + tail`` (one binary32 add) == ``evaluate(name, variant, u)``
-    bit for bit: the kernel's ops up to its final add (e.g. odd form: head = x,
-    tail = (x*x2)*p).  Lets a caller carry the value as an unevaluated sum, more precisely
-    than the rounded kernel value.  Forms without a final add (poly, xp, oddc, even, cosw)
-    raise ValueError.  ``ftz``: False or "horner" (as ``evaluate``)."""
-    return _parts(name, variant, u, ftz)[:2]
-
-
-def _parts(name, variant, u, ftz=False) -> tuple:
-    if ftz == "all":
-        raise ValueError("evaluate_parts supports ftz False or 'horner', got 'all'")
-    form, x, x2, p = _prepare(name, variant, u, ftz)
-    if form not in _PARTS:
-        raise ValueError(f"kernel {name}/{variant} has form {form!r}, which does not end in "
-                         f"head + tail; expected one of {sorted(_PARTS)}")
-    return (*_PARTS[form](x, x2, p), x2)
-
-
 def evaluate(name: str, variant: str, u, ftz=False) -> ff.Float:
     """Kernel ``name``/``variant`` at the reduced argument ``u`` (binary32), op order as
     ``fitting.kernels.evaluate``.  No range check: outside the kernel domain the value is
@@ -270,27 +240,26 @@ def _select_coefficients(pick, first: tuple, second: tuple) -> tuple:
 
 
 def evaluate_sin_or_cos(variant: str, u, want_sin, ftz=False) -> ff.Float:
-    """Per lane, the sin kernel at ``u`` where ``want_sin`` (a bool array) else the cos kernel,
-    with ONE Horner pass: the coefficient set is selected per lane first (SIMD: a single
-    kernel runs on every lane instead of both).  Bit for bit ``evaluate("sin", variant, u)``
-    resp. ``evaluate("cos", variant, u)``: the two forms share their op shapes --
-
-    exact (odd / cosw):  y = A + (B + C*p), p = P(x2) with the selected coefficients;
-        sin lanes A = x, B = +0, C = x*x2 (x + (0 + z) == x + z: 0 + z == z except z = -0,
-        which x + z absorbs for every x != 0; x = +-0 gives x + 0, the callers fix +-0);
-        cos lanes A = w, B = e, C = x2*x2 (w, e of the cosw form, computed on every lane).
-    fast (oddc / even):  y = m*p with m = x on sin lanes, 1 on cos lanes (1*p == p, NaN too).
-    ``ftz``: False or "horner" (x*x and the Horner multiplies flush to zero; the same bits by
-    ``check_ftz_horner``, which both kernels must pass; the other products stay IEEE).
-    Raises ValueError if the json forms are not these (the merge would not be exact)."""
+    """Per lane, the fast sin kernel at ``u`` where ``want_sin`` (a bool array) else the fast
+    cos kernel, with ONE Horner pass: the coefficient set is selected per lane first (SIMD: a
+    single kernel runs on every lane instead of both).  Bit for bit
+    ``evaluate("sin", "fast", u)`` resp. ``evaluate("cos", "fast", u)``: the forms (oddc /
+    even) share their op shapes, y = m*p with m = x on sin lanes, 1 on cos lanes (1*p == p,
+    NaN too).  ``ftz``: False or "horner" (x*x and the Horner multiplies flush to zero; the
+    same bits by ``check_ftz_horner``, which both kernels must pass).  ``variant`` must be
+    "fast" (the exact kernels run in fixed point: ``mathlib.fixed_kernels.sin_or_cos``);
+    raises ValueError if the json forms are not these (the merge would not be exact)."""
     check_variant(variant)
+    if variant != "fast":
+        raise ValueError("evaluate_sin_or_cos evaluates the fast kernels; the exact ones run in "
+                         "fixed point (mathlib.fixed_kernels.sin_or_cos)")
     if ftz not in (False, "horner"):
         raise ValueError(f"evaluate_sin_or_cos supports ftz False or 'horner', got {ftz!r}")
     if ftz:
         check_ftz_horner("sin", variant)
         check_ftz_horner("cos", variant)
     forms = (kernel("sin", variant)["form"], kernel("cos", variant)["form"])
-    want = ("odd", "cosw") if variant == "exact" else ("oddc", "even")
+    want = ("oddc", "even")
     if forms != want or any(float.fromhex(kernel(n, variant)["shift"]) != 0
                             for n in ("sin", "cos")):
         raise ValueError(f"sin/cos kernels have forms {forms}; the merged evaluation needs "
@@ -298,21 +267,5 @@ def evaluate_sin_or_cos(variant: str, u, want_sin, ftz=False) -> ff.Float:
     x = as_float32(u)
     coef = _select_coefficients(want_sin, coefficients("sin", variant),
                                 coefficients("cos", variant))
-    x2 = fmul(x, x, bool(ftz))
-    p = horner(coef, x2, bool(ftz))
-    if variant == "fast":
-        return ff.where(want_sin, x, _ONE) * p
-    h = _HALF * x2
-    w = _ONE - h
-    e = (_ONE - w) - h
-    c = ff.where(want_sin, x, x2) * x2
-    a = ff.where(want_sin, x, w)
-    b = ff.where(want_sin, const(0.0), e)
-    return a + (b + c * p)
-
-
-def evaluate_parts_x2(name: str, variant: str, u, ftz=False) -> tuple:
-    """``evaluate_parts`` plus the kernel's own x2 = x*x (None for forms without it): lets a
-    caller reuse the square (e.g. tan's 1 + u^2) without another multiply.  ``ftz``: False
-    or "horner" (as ``evaluate``; the head/tail products stay IEEE)."""
-    return _parts(name, variant, u, ftz)
+    p = horner(coef, fmul(x, x, bool(ftz)), bool(ftz))
+    return ff.where(want_sin, x, _ONE) * p

@@ -1,30 +1,33 @@
 """sin, cos, tan of binary32 ``Float`` values (seed 6.1.4, Table 3), valid for every finite input.
 
-Reduction (``reduce_pio2``): x = k*pi/2 + u, k = round(x * 2/pi), |u| <= pi/4.
+Reduction: x = k*pi/2 + u, k = round(x * 2/pi), |u| <= pi/4.
 
-* |x| <= RN32(pi/4) (0x3f490fdb): k = 0, u = x (exact; the kernels' own domain).
-* otherwise a multi-byte fixed-point Payne-Hanek reduction on the PE's integer ALU:
-  x = M * 2^E with M the 24-bit significand (from the bit pattern) and E = be - 150;
-  only the bits of 2/pi from weight 2^(E-1) down matter mod 4, so a 96-bit window
-  F = floor(2^(E+94) * 2/pi) mod 2^96 is cut out of a 230-bit constant L = floor(2^230 * 2/pi)
-  (``_window``: a log shifter on 32-bit Fixed words -- whole-word select stages of 128, 64,
-  32 bits, then shift-and-select stages of 16, 8, 4, 2, 1 bits, each producing only the bits
-  the later stages read; the shift count and the stage flags are 8-bit integers).
-  S = M * F * 2^-94 mod 4 at 62 fraction bits as three 24x32-bit products (two exact, the
-  lowest truncated; F's own truncation costs < M * 2^-94 < 2^-70; error < 2^-61),
-  k = round(S) mod 4,
-  r = S - k in [-1/2, 1/2), u = r * pi/2 (pi/2 to 40 bits: relative error < 2^-38), rounded
-  once to binary32.
-  The worst binary32 case (x = 16367173 * 2^72, |u| = 1.6148e-9 ~ 2^-29.2; Muller,
-  "Elementary Functions", ch. 11) still has u's relative error < 2^-30.8 before rounding, so u
-  is the correctly rounded reduced argument except within ~2^-7 ulp of a rounding boundary.
+* |x| <= RN32(pi/4) (0x3f490fdb): k = 0, u = x (the kernels' own domain).
+* otherwise a multi-byte fixed-point Payne-Hanek reduction on the PE's integer ALU
+  (``_payne_hanek``): x = M * 2^E with M the 24-bit significand (from the bit pattern) and
+  E = be - 150; only the bits of 2/pi from weight 2^(E-1) down matter mod 4, so a 96-bit
+  window F = floor(2^(E+94) * 2/pi) mod 2^96 is cut out of a 230-bit constant
+  L = floor(2^230 * 2/pi) (``_window``: a log shifter on 32-bit Fixed words -- whole-word
+  select stages of 128, 64, 32 bits, then shift-and-select stages of 16, 8, 4, 2, 1 bits,
+  each producing only the bits the later stages read; the shift count and the stage flags
+  are 8-bit integers).  S = M * F * 2^-94 mod 4 at 62 fraction bits as three 24x32-bit
+  products (two exact, the lowest truncated; F's own truncation costs < M * 2^-94 < 2^-70;
+  error < 2^-61), k = round(S) mod 4, r = S - k in [-1/2, 1/2), u = r * pi/2 in fixed<64,61>
+  (pi/2 to 40 bits: relative error < 2^-39.6; product truncated: < 2^-61 absolute).  The
+  worst binary32 case (x = 16367173 * 2^72, |u| = 1.6148e-9 ~ 2^-29.2; Muller, "Elementary
+  Functions", ch. 11) still has u to 2^-30.8 relative.
 
-Then sin(x) = +-sin_k(u) / +-cos_k(u) and cos(x) likewise by k mod 4: the kernel's coefficient
-set is selected per lane and ONE merged kernel pass runs (``evaluate_sin_or_cos``; SIMD:
-both kernels would otherwise run on every lane); tan(x) = tan_k(u) for even k, -1/tan_k(u)
-for odd k (one division on every lane).  Cycles do not depend on the data.  Kernels:
-``mathlib/polynomials.json`` via ``mathlib.polynomial``.  Range tests (|x| <= pi/4, finite,
-inf, zero, sign) compare the bit pattern as integers, not as floats (same lanes, fewer cycles).
+exact variants: u stays in fixed point (fixed<62,60>; the small lanes' x converted exactly
+for |x| >= 2^-36) and the kernels are evaluated there (``mathlib.fixed_kernels``), one
+rounding to binary32 at the end -- no rounding of u, which alone cost up to 0.5 ulp: sin/cos
++-sin_k(u) / +-cos_k(u) by k mod 4 in ONE merged pass (``fixed_kernels.sin_or_cos``);
+tan t = tan_k(u) for even k and -1/t for odd k, the reciprocal from one binary32 division
+corrected by its exact residual (``_minus_reciprocal``).  |x| < 2^-30 (where sin x, tan x
+round to x and cos x to 1) returns x itself (cos: the kernel gives 1 there).
+fast variants: u rounded once to binary32 (``reduce_pio2``) and the fast kernels in binary32;
+sin/cos one merged pass (``polynomial.evaluate_sin_or_cos``), tan's -1/t a plain division.
+Cycles do not depend on the data.  Range tests (|x| <= pi/4, finite, inf, zero, sign, tiny)
+compare the bit pattern as integers, not as floats (same lanes, fewer cycles).
 
 Special values as C's libm: NaN -> NaN (payload quieted), +-inf -> NaN (0xffc00000, invalid),
 sin(+-0) = +-0, tan(+-0) = +-0, cos(+-0) = 1.  Stated domain: every finite binary32
@@ -39,14 +42,14 @@ import numpy as np
 import fixedfloat as ff
 from fixedfloat import Fixed, FixedFormat, from_fixed, to_fixed, where
 
-from .polynomial import (as_float32, check_variant, const, evaluate, evaluate_parts_x2,
-                         evaluate_sin_or_cos)
+from . import fixed_kernels as FK
+from .bits import U8, U32, bits_as_fixed, quiet_nan, signbit
+from .constants import pi_scaled
+from .polynomial import as_float32, check_variant, const, evaluate, evaluate_sin_or_cos, fmul
 
-__all__ = ["sin", "cos", "tan", "on_reduced_domain", "reduce_pio2", "two_over_pi_bits", "signbit", "bits_as_fixed",
-           "keep_zero"]
+__all__ = ["sin", "cos", "tan", "on_reduced_domain", "reduce_pio2", "reduce_pio2_fixed",
+           "two_over_pi_bits"]
 
-U32 = FixedFormat(32, 0, False)
-U8 = FixedFormat(8, 0, False)
 U23 = FixedFormat(23, 0, False)       # low 23 bits of a word (a wrapping cast)
 M24 = FixedFormat(24, 0, False)
 S4 = FixedFormat(64, 62, False)       # [0, 4) with 62 fraction bits (x*2/pi mod 4)
@@ -55,57 +58,19 @@ Q2 = FixedFormat(8, 6, False)         # the top byte of S4 (a truncating cast)
 FRAC62 = FixedFormat(62, 62, False)   # S4 mod 1 (a wrapping cast)
 _DEFAULT_NAN = const(0xFFC00000, bits=True)   # x86's default NaN, what libm returns for sin(inf)
 PIO4_BITS = 0x3F490FDB                # RN32(pi/4) > pi/4: the kernels' domain bound
+TINY_BITS = 0x30800000                # 2^-30: below it sin x and tan x round to x, cos x to 1
 _ONE, _MINUS_ONE = const(1.0), const(-1.0)
 L_BITS = 230                          # L = floor(2^230 * 2/pi): window for be = 126 .. 254
 
 
 # ---------------------------------------------------------------- constants (exact integers)
-def _arctan_inv(n: int, scale: int) -> int:
-    """floor-ish(arctan(1/n) * 2^scale) by the Taylor series in integers (error < terms)."""
-    total, term, k, sign = 0, (1 << scale) // n, 1, 1
-    n2 = n * n
-    while term:
-        total += sign * (term // k)
-        term //= n2
-        k += 2
-        sign = -sign
-    return total
-
-
-@lru_cache(maxsize=None)
-def _pi_scaled(bits: int) -> int:
-    """floor(pi * 2^bits), from Machin's formula pi = 16 atan(1/5) - 4 atan(1/239) computed
-    with 32 guard bits (the truncation error of the series is far below 2^-32)."""
-    g = bits + 32
-    pi_g = 16 * _arctan_inv(5, g) - 4 * _arctan_inv(239, g)
-    return pi_g >> 32
-
-
 @lru_cache(maxsize=None)
 def two_over_pi_bits(bits: int) -> int:
     """floor(2/pi * 2^bits) = floor(2^(bits+1) / pi), divided by pi to G = bits + 128 bits
     (the quotient exceeds the true value by < 2^-127, so the floor is exact unless 2/pi * 2^bits
     were within 2^-127 of an integer)."""
     G = bits + 128
-    return (1 << (bits + 1 + G)) // _pi_scaled(G)
-
-
-# ---------------------------------------------------------------- bit-level helpers
-def bits_as_fixed(x: ff.Float) -> Fixed:
-    """The binary32 encoding of x read as an unsigned 32-bit integer (same bytes of pixel
-    memory, so no PE cycles)."""
-    return Fixed.from_raw(x.bits.astype(np.int64), U32)
-
-
-def signbit(x: ff.Float) -> np.ndarray:
-    """Per-lane sign bit of a binary32 Float (an 8-bit compare of the top byte)."""
-    return ff.cast(ff.shift(bits_as_fixed(x), 24, left=False), U8) >= 0x80
-
-
-def keep_zero(x: ff.Float, y: ff.Float) -> ff.Float:
-    """y, except x itself where x is +-0 (odd functions: f(+-0) = +-0): an integer compare of
-    |x|'s bits with 0 (cheaper than a float compare, same lanes) and a select."""
-    return where(bits_as_fixed(abs(x)) == 0, x, y)
+    return (1 << (bits + 1 + G)) // pi_scaled(G)
 
 
 def _fixed_const(value: int, fmt: FixedFormat) -> Fixed:
@@ -156,20 +121,10 @@ def _bits_of_k(k) -> tuple:
     return (k & 1) != 0, (k & 2) != 0
 
 
-def reduce_pio2(x, tail: bool = False) -> tuple:
-    """x = k*pi/2 + u for every binary32 x: returns (k mod 4 as a uint8 numpy array, u Float),
-    and with ``tail=True`` also u_lo, the binary32 rounding of (x - k*pi/2) - u (0 where u is
-    exact), for callers that carry the reduced argument as u + u_lo.
-
-    For |x| <= RN32(pi/4): k = 0 and u = x.  Otherwise the fixed-point reduction of the module
-    docstring (u + u_lo within 2^-59 + 2^-38 |u| + ulp(u_lo)/2 of x - k*pi/2; u rounded once to
-    binary32, nearest-even; u_lo from the exact fixed-point difference, one more rounding).
-    NaN gives u = x, +-inf the default NaN 0xffc00000 (C: invalid), k = 0; the kernels' first
-    op then quiets a NaN, as libm does."""
-    x = as_float32(x)
-    ax = abs(x)
-    X = bits_as_fixed(ax)
-    be = ff.cast(ff.shift(X, 23, left=False), U8)                 # biased exponent
+def _payne_hanek(X: Fixed, be: Fixed):
+    """The wide path for |x| with encoding X and biased exponent be (finite, >= 0.5):
+    (k bit 0, k bit 1, u) with |x| = k pi/2 + u, u in fixed<64,61> (module docstring; k's
+    bits as flags)."""
     M = ff.add(ff.cast(X, U23), 1 << 23, out=M24)                 # significand (normal x)
     f0, f1, f2 = _window(be)                                      # F = f2:f1:f0, 96 bits
     # S = M * F * 2^-94 mod 4 at 62 fraction bits: the f2 and f1 products are exact, the f0
@@ -183,89 +138,176 @@ def reduce_pio2(x, tail: bool = False) -> tuple:
     q2 = top >= 2
     q1 = where(q2, ff.sub(top, 2, out=Q2), top) >= 1
     r = ff.sub(ff.cast(S, FRAC62), _fixed_const(1 << 61, FRAC62), out=R62)  # r in [-1/2, 1/2)
-    pio2 = _fixed_const(_pi_scaled(38), FixedFormat(40, 39, False))   # floor(pi/2 * 2^39)
-    u_fixed = ff.mul(r, pio2)                                     # 64 MSBs kept (truncated)
-    u_big = from_fixed(u_fixed, ff.FLOAT32)                       # |x| = k*pi/2 + u_big
-    # range tests as integer compares of the bits (same lanes, cheaper than float compares)
-    neg = signbit(x)
+    pio2 = _fixed_const(pi_scaled(38), FixedFormat(40, 39, False))   # floor(pi/2 * 2^39)
+    return q1, q2, ff.mul(r, pio2)                                # 64 MSBs kept (truncated)
+
+
+def _lanes(x: ff.Float):
+    """(X = bits of |x|, be = its biased exponent, neg, small = |x| <= RN32(pi/4), finite,
+    wide = finite and not small) from integer compares of the encoding."""
+    X = bits_as_fixed(abs(x))
+    be = ff.cast(ff.shift(X, 23, left=False), U8)
     small = X <= PIO4_BITS
     finite = be < 255
-    isinf = X == 0x7F800000
-    # k's bits are the flags q1 (bit 0) and q2 (bit 1); -k mod 4 keeps bit 0 and flips bit 1
-    # where bit 0 is set; lanes off the wide path get k = 0
+    return X, be, signbit(x), small, finite, ff.flag_and(finite, ff.flag_not(small))
+
+
+def _k_of(q1, q2, neg, wide) -> np.ndarray:
+    """k mod 4 (uint8, the host's view of the two flags holding its bits: no PE work) of x
+    from |x|'s bits q1, q2: -k mod 4 keeps bit 0 and flips bit 1 where bit 0 is set; lanes
+    off the wide path get k = 0."""
     q2 = ff.flag_xor(q2, ff.flag_and(neg, q1))
-    wide = ff.flag_and(finite, ff.flag_not(small))
-    k = _k_of(ff.flag_and(q1, wide), ff.flag_and(q2, wide))
+    b0, b1 = ff.flag_and(q1, wide), ff.flag_and(q2, wide)
+    return (b1.astype(np.uint8) << 1) | b0.astype(np.uint8)
+
+
+def _bits_of_k(k) -> tuple:
+    """The two flags holding k's bits (bit 0, bit 1): reading them back is no PE work beyond
+    the flag load each ``where`` charges."""
+    k = np.asarray(k)
+    return (k & 1) != 0, (k & 2) != 0
+
+
+def reduce_pio2(x) -> tuple:
+    """x = k*pi/2 + u for every binary32 x, u rounded once to binary32 (the fast variants'
+    reduction): (k mod 4 as a uint8 numpy array, u Float).
+
+    For |x| <= RN32(pi/4): k = 0 and u = x.  Otherwise ``_payne_hanek``'s u (within 2^-60 +
+    2^-39.6 |u| of x - k pi/2) rounded to nearest-even.  NaN gives u = x, +-inf the default
+    NaN 0xffc00000 (C: invalid), k = 0; the kernels' first op then quiets a NaN, as libm."""
+    x = as_float32(x)
+    X, be, neg, small, finite, wide = _lanes(x)
+    q1, q2, u_fixed = _payne_hanek(X, be)
+    u_big = from_fixed(u_fixed)                                   # |x| = k*pi/2 + u_big
+    isinf = X == 0x7F800000
     u = where(small, x, where(finite, where(neg, -u_big, u_big),
                               where(isinf, _DEFAULT_NAN, x)))    # NaN: x, quieted by the kernel
-    if not tail:
-        return k, u
-    # u_fixed - u_big is exact and |.| <= ulp(u)/2 <= 2^-25: computed mod 2^-21 in a 40-bit
-    # word (the conversion back wraps, the cast takes the low 5 bytes: no PE work)
-    t40 = FixedFormat(40, u_fixed.fmt.exp, True)
-    lo_fixed = ff.sub(ff.cast(u_fixed, t40), to_fixed(u_big, t40), out=t40)
-    lo = from_fixed(lo_fixed, ff.FLOAT32)
-    lo = where(wide, where(neg, -lo, lo), const(0.0))
-    return k, u, lo
+    return _k_of(q1, q2, neg, wide), u
 
 
-def _sin_or_cos(k, u, variant, cos_shift):
-    """sin (``cos_shift`` 0) or cos (1) from the reduction (k, u): +-sin_k(u) or +-cos_k(u) by
-    (k + shift) mod 4, one merged kernel pass (``polynomial.evaluate_sin_or_cos``), the kernel
-    picked per lane; its x*x and Horner multiplies flush to zero (``ftz="horner"``: the same
-    bits by ``polynomial.check_ftz_horner``, and cheaper)."""
+def reduce_pio2_fixed(x) -> tuple:
+    """x = k*pi/2 + u for every finite binary32 x with u in fixed point (the exact variants'
+    reduction): (k mod 4 as uint8, u in ``fixed_kernels.U_FMT`` = fixed<62,60>).
+
+    |x| <= RN32(pi/4): k = 0, u = x converted exactly (truncated below 2^-60: exact for
+    |x| >= 2^-36).  Otherwise ``_payne_hanek``'s u (2^-60 absolute, 2^-39.6 relative),
+    truncated to 60 fraction bits.  NaN and inf lanes get a meaningless u (their results are
+    replaced)."""
+    x = as_float32(x)
+    X, be, neg, small, finite, wide = _lanes(x)
+    q1, q2, u_fixed = _payne_hanek(X, be)
+    u_wide = ff.cast(u_fixed, FK.U_FMT)
+    u = where(small, to_fixed(x, FK.U_FMT), where(neg, ff.neg(u_wide, out=FK.U_FMT), u_wide))
+    return _k_of(q1, q2, neg, wide), u
+
+
+def _specials(x: ff.Float, y: ff.Float, tiny_x: bool) -> ff.Float:
+    """y on finite lanes; NaN quieted (payload kept), +-inf the default NaN; with ``tiny_x``
+    (sin, tan) x itself where |x| < 2^-30 (the function rounds to x there; +-0 included)."""
+    X = bits_as_fixed(abs(x))
+    if tiny_x:
+        y = where(X < TINY_BITS, x, y)
+    return where(X < 0x7F800000, y, where(X == 0x7F800000, _DEFAULT_NAN, quiet_nan(x)))
+
+
+def _sin_cos_exact(x, k, u, cos_shift):
+    """sin (``cos_shift`` 0) or cos (1) of x from the fixed reduction (k, u): the fixed
+    merged kernel (sin lanes where k + shift is even), rounded once, signed by (k + shift)."""
     k1, k2 = _bits_of_k(k)
     if cos_shift:               # j = k + 1: even where k is odd; j >= 2 where k is 1 or 2
         want_sin, negate = k1, ff.flag_xor(k1, k2)
     else:
         want_sin, negate = ff.flag_not(k1), k2
-    y = evaluate_sin_or_cos(variant, u, want_sin, ftz="horner")
+    y = from_fixed(FK.sin_or_cos(u, want_sin))
+    return _specials(x, where(negate, -y, y), not cos_shift)
+
+
+def _sin_or_cos_fast(k, u, cos_shift):
+    """sin (``cos_shift`` 0) or cos (1) from the binary32 reduction (k, u): +-sin_k(u) or
+    +-cos_k(u) by (k + shift) mod 4, one merged fast-kernel pass, the kernel picked per lane;
+    its x*x and Horner multiplies flush to zero (``ftz="horner"``: the same bits by
+    ``polynomial.check_ftz_horner``, and cheaper)."""
+    k1, k2 = _bits_of_k(k)
+    if cos_shift:
+        want_sin, negate = k1, ff.flag_xor(k1, k2)
+    else:
+        want_sin, negate = ff.flag_not(k1), k2
+    y = evaluate_sin_or_cos("fast", u, want_sin, ftz="horner")
     return where(negate, -y, y)
 
 
-def _sin_from(x, k, u, ulo, variant):
-    y = _sin_or_cos(k, u, variant, 0)
-    # sin(-0) = -0: the exact kernel x + x^3 P gives -0 + (+0) = +0 (P(0) < 0)
-    return keep_zero(x, y) if variant == "exact" else y
+#: exact tan's reciprocal: significands as integers, their 48-bit product
+_M24 = FixedFormat(24, 0, False)
+_P48 = FixedFormat(48, 0, False)
+_E32 = FixedFormat(32, 0)
+_TL_FMT = FixedFormat(40, 61)          # t - RN32(t): |.| <= ulp/2 <= 2^-24, 61 fraction bits
 
 
-def _cos_from(x, k, u, ulo, variant):
-    return _sin_or_cos(k, u, variant, 1)
+def _significand(b: Fixed) -> Fixed:
+    """The 24-bit significand (implicit bit included) of a normal binary32 with encoding b."""
+    return ff.add(ff.cast(b, U23), 1 << 23, out=_M24)
 
 
-def _tan_from(x, k, u, ulo, variant):
-    if variant == "fast":
-        y = evaluate("tan", "fast", u, ftz="horner")
-    else:
-        head, tail, u2 = evaluate_parts_x2("tan", "exact", u, ftz="horner")
-        y = head + (tail + ulo * (_ONE + u2))
-    y = where(_bits_of_k(k)[0], _MINUS_ONE / y, y)
-    return keep_zero(x, y) if variant == "exact" else y  # tan(+-0) = +-0 (u + (+0) is +0)
+def _minus_reciprocal(t: Fixed, th: ff.Float) -> ff.Float:
+    """-1/t for the fixed-point t (fixed<62,60>, 2^-29.3 <= |t| <= 1) with th = RN32(t):
+
+    q = RN32(-1/th) (one binary32 division); e1 = 1 + q th exactly from the integer product of
+    the significands (|q th| = Mq Mt 2^-47 with Mq Mt = 2^47 (1 +- 2^-23), or 2^-46 with
+    Mq Mt near 2^46 where th is a power of two or q rounded up to one), tl = t - th exactly in
+    fixed point; -1/t = q (1 + e1)(1 + q tl) up to 2^-46 relative, returned as
+    q + q (e1 + q tl): the correction (|.| < 2^-23) carries < 2^-40 of error, so the one
+    rounding of the last add makes the result faithful (within 0.51 ulp)."""
+    q = _MINUS_ONE / th
+    P = ff.mul(_significand(bits_as_fixed(abs(q))), _significand(bits_as_fixed(abs(th))),
+               out=_P48)
+    hi = P >= 3 << 45                           # |q th| = P 2^-47 (P near 2^47), else 2^-46
+    E = where(hi, ff.sub(1 << 47, P, out=_E32), ff.shift(ff.sub(1 << 46, P, out=_E32), 1,
+                                                         left=True))
+    e1 = from_fixed(Fixed.from_raw(E.raw, FixedFormat(32, 47)))   # exact: |E| < 2^25
+    tl = from_fixed(ff.sub(t, to_fixed(th, FK.U_FMT), out=_TL_FMT))
+    corr = e1 + fmul(q, tl, ftz=True)    # q tl, q corr: ~2^-24 |q| or 0, never subnormal
+    return q + fmul(q, corr, ftz=True)
 
 
-_FROM_REDUCTION = {"sin": _sin_from, "cos": _cos_from, "tan": _tan_from}
+def _tan_exact(x, k, u):
+    """tan from the fixed reduction: t = tan_k(u) (fixed, ``fixed_kernels.odd``), RN32(t) for
+    even k, ``_minus_reciprocal`` for odd k (on every lane: SIMD)."""
+    t = FK.odd("tan", u)
+    th = from_fixed(t)
+    y = where(_bits_of_k(k)[0], _minus_reciprocal(t, th), th)
+    return _specials(x, y, True)
+
+
+def _tan_fast(x, k, u):
+    y = evaluate("tan", "fast", u, ftz="horner")
+    return where(_bits_of_k(k)[0], _MINUS_ONE / y, y)
+
+
+_EXACT = {"sin": lambda x, k, u: _sin_cos_exact(x, k, u, 0),
+          "cos": lambda x, k, u: _sin_cos_exact(x, k, u, 1), "tan": _tan_exact}
+_FAST = {"sin": lambda x, k, u: _sin_or_cos_fast(k, u, 0),
+         "cos": lambda x, k, u: _sin_or_cos_fast(k, u, 1), "tan": _tan_fast}
 
 
 def _trig(name, x, variant):
     check_variant(variant)
     x = as_float32(x)
-    if name == "tan" and variant == "exact":
-        k, u, ulo = reduce_pio2(x, tail=True)
-    else:
-        (k, u), ulo = reduce_pio2(x), None
-    return _FROM_REDUCTION[name](x, k, u, ulo, variant)
+    if variant == "exact":
+        return _EXACT[name](x, *reduce_pio2_fixed(x))
+    return _FAST[name](x, *reduce_pio2(x))
 
 
 def on_reduced_domain(name: str, x, variant: str = "exact") -> ff.Float:
     """``name``(x) (sin, cos or tan) for |x| <= RN32(pi/4), without running the reduction.
 
-    There ``reduce_pio2`` returns k = 0, u = x and u_lo = +0 (its first case), so this is the
-    same program after the reduction and gives the same bits as ``sin``/``cos``/``tan``
-    (tests/mathlib/test_trig.py checks it); it exists so the exhaustive sweep of the kernels'
-    domain (``python -m reports.precision --exhaustive``) does not spend its hours in the
-    Payne-Hanek reduction those lanes discard.  Raises ValueError for any other x."""
-    if name not in _FROM_REDUCTION:
-        raise ValueError(f"on_reduced_domain: name must be one of {sorted(_FROM_REDUCTION)}, "
+    There the reductions return k = 0 and u = x (fast) or x converted to fixed point (exact),
+    so this is the same program after the reduction and gives the same bits as
+    ``sin``/``cos``/``tan`` (tests/mathlib/test_trig.py checks it); it exists so the
+    exhaustive sweep of the kernels' domain (``python -m reports.precision --exhaustive``)
+    does not spend its time in the Payne-Hanek reduction those lanes discard.  Raises
+    ValueError for any other x."""
+    if name not in _EXACT:
+        raise ValueError(f"on_reduced_domain: name must be one of {sorted(_EXACT)}, "
                          f"got {name!r}")
     check_variant(variant)
     x = as_float32(x)
@@ -275,35 +317,29 @@ def on_reduced_domain(name: str, x, variant: str = "exact") -> ff.Float:
         raise ValueError(f"on_reduced_domain: |x| must be <= RN32(pi/4) = "
                          f"{float(np.uint32(PIO4_BITS).view(np.float32))!r}, got {bad!r}")
     k = np.zeros(x.bits.shape, dtype=np.uint8)
-    return _FROM_REDUCTION[name](x, k, x, const(0.0), variant)
+    if variant == "exact":
+        return _EXACT[name](x, k, to_fixed(x, FK.U_FMT))
+    return _FAST[name](x, k, x)
 
 
 def sin(x, variant: str = "exact") -> ff.Float:
-    """sin(x), binary32, every finite x; exact: <= 1 ulp on |x| <= pi/4 (kernel error)."""
+    """sin(x), binary32, every finite x; exact: faithful (module docstring)."""
     return _trig("sin", x, variant)
 
 
 def cos(x, variant: str = "exact") -> ff.Float:
-    """cos(x), binary32, every finite x; exact: <= 1 ulp on |x| <= pi/4 (kernel error)."""
+    """cos(x), binary32, every finite x; exact: faithful (module docstring)."""
     return _trig("cos", x, variant)
 
 
 def tan(x, variant: str = "exact") -> ff.Float:
-    """tan(x), binary32, every finite x: tan_k(u) for even k, -1/tan_k(u) for odd k (the one
-    division runs on every lane; SIMD).
+    """tan(x), binary32, every finite x: tan_k(u) for even k, -1/tan_k(u) for odd k (the
+    reciprocal runs on every lane; SIMD).
 
-    exact: the kernel is carried as head + tail (``evaluate_parts``: u + u^3 P) and the
-    reduction's rounding u_lo enters first-order, y = u + (u^3 P + u_lo (1 + u^2)) (tan' =
-    1 + tan^2; using the kernel's u^2 instead of tan^2 changes the correction by less than
-    0.4 |u_lo| <= 0.2 ulp(u)); then y for even k, -1/y for odd k.  Max error 1.6 ulp measured
-    (tests/mathlib/test_trig.py: at most 2 ulp everywhere).
-    fast: the fast kernel's value t, and -1/t for odd k.
-
-    Both kernels run u*u and their Horner multiplies with flush-to-zero (``ftz="horner"``):
-    the same bits as IEEE multiplies by the Horner lemma of
-    ``mathlib.polynomial.check_ftz_horner`` (a flushed product is absorbed by the next
-    coefficient; u2 flushes only for |u| < 2^-63, where u*u2 is +-0 either way and 1 + u2 is
-    1 either way).  The products of the head + tail split and of the correction stay IEEE."""
+    exact: t = u + u^3 P(u^2) in fixed point, RN32(t) or the corrected reciprocal
+    ``_minus_reciprocal``: faithful.  fast: the fast kernel's value t in binary32 (its
+    Horner multiplies flushing to zero: the same bits, ``polynomial.check_ftz_horner``), and
+    -1/t for odd k."""
     return _trig("tan", x, variant)
 
 

@@ -21,17 +21,22 @@ Errors, all against ``fixedfloat.reference.libm`` (float64, within 4 float64 ulp
 exact value, the same bits on every CPU) on the same binary32 inputs:
 
 * ``max_ulp``/``mean_ulp``: distance in ulps (number of binary32 steps) between the result
-  and the reference rounded to binary32 -- 0 for a correctly rounded result, so "<= 1 ulp"
-  means faithful; NaN matches NaN, +-inf match; a NaN against a number counts as infinite;
-* ``max_ulp_f64``: |y - f| / ulp32(f) with f the float64 value itself (fitting.ulp's
-  convention, the one ``polynomials.json`` quotes; finite f and y only);
+  and the reference rounded to binary32 -- 0 for a correctly rounded result; a faithful
+  result is at most 1 from it; NaN matches NaN, +-inf match; a NaN against a number counts
+  as infinite;
+* ``max_ulp_f64``: |y - f| / ulp32(f) with f the float64 value itself, i.e. against the exact
+  value to within the reference's 2^-27 ulp (fitting.ulp's convention, the one
+  ``polynomials.json`` quotes; finite f and y only);
+* ``not_faithful``: the results that are not one of the two binary32 neighbours of f
+  (``math_measure.faithful``): the exact variants' target is 0;
 * ``max_rel``/``rel_bits`` (both variants, the point of the fast ones): max |y - f|/|f| and
   -log2 of it, over the normal range of binary32 results (|f| >= 2^-126; subnormal results
   have fewer bits by definition, their error is in the ulp columns).
 
 JSON: ``{"functions": [{"name", "variant", "sweep", "method", "max_ulp", "mean_ulp",
-"max_ulp_f64", "max_rel", "rel_bits", "argmax", "domain": [lo, hi], "inputs"}, ...],
-"targets": {...}}``.  ``write`` saves one PNG error plot per function (matplotlib Agg).
+"max_ulp_f64", "not_faithful", "max_rel", "rel_bits", "argmax", "domain": [lo, hi],
+"inputs", "target_ulp", "meets_target"}, ...], "targets": {...}}``.  ``write`` saves one PNG
+error plot per function (matplotlib Agg).
 Runs on the fast engine (same bits as the microcode; tests check that).
 """
 from __future__ import annotations
@@ -56,10 +61,10 @@ CHUNK = 1 << 22            # exhaustive sweeps: inputs per chunk of the math cam
 TINY = float(np.uint32(1).view(F32))
 
 
-#: issue 4's targets (max ulp vs the rounded reference): exact variants only
-TARGET_REDUCED = {"sin": 1, "cos": 1, "exp": 1, "exp2": 1, "log": 1}
-TARGET_DOMAIN = 2
-TARGET_DOMAIN_POW = 4
+#: The target of the exact variants (issue 15): faithful on every sweep -- every result one of
+#: the two binary32 neighbours of the exact value (``not_faithful`` 0), hence at most 1 ulp
+#: from the rounded reference.  The fast variants have no ulp target (their rel bits matter).
+TARGET_ULP = 1
 
 
 # -- inputs ------------------------------------------------------------------------------------
@@ -122,6 +127,7 @@ class _Acc:
 
     def __init__(self):
         self.n, self.sum, self.max_ulp, self.max_f64, self.max_rel, self.arg = 0, 0.0, 0.0, 0.0, 0.0, None
+        self.not_faithful = 0
 
     def add(self, args, e):
         self.n += e["ulp"].size
@@ -133,16 +139,17 @@ class _Acc:
             self.arg = [float(a[i]) for a in args]
         self.max_f64 = max(self.max_f64, float(e["ulp_f64"].max()))
         self.max_rel = max(self.max_rel, float(e["rel"].max()))
+        self.not_faithful += int((~e["faithful"]).sum())
 
     def row(self):
         bits = rel_bits(self.max_rel)
         return {"max_ulp": self.max_ulp, "mean_ulp": self.sum / max(self.n, 1),
                 "max_ulp_f64": self.max_f64, "max_rel": self.max_rel, "rel_bits": bits,
-                "argmax": self.arg, "inputs": self.n}
+                "argmax": self.arg, "inputs": self.n, "not_faithful": self.not_faithful}
 
 
 ROW_KEYS = ("name", "variant", "sweep", "method", "domain", "max_ulp", "mean_ulp", "max_ulp_f64",
-            "max_rel", "rel_bits", "argmax", "inputs")
+            "max_rel", "rel_bits", "argmax", "inputs", "not_faithful")
 
 
 def exhaustive_row(name: str, variant: str, **runner) -> dict:
@@ -175,11 +182,13 @@ def measure(name: str, variant: str, sweep: str, n: int = DENSE, exhaustive: boo
 
 
 def _target(row):
-    if row["variant"] != "exact":
+    return TARGET_ULP if row["variant"] == "exact" else None
+
+
+def _meets(row, target):
+    if target is None:
         return None
-    if row["sweep"] == "reduced":
-        return TARGET_REDUCED.get(row["name"])
-    return TARGET_DOMAIN_POW if row["name"] == "pow" else TARGET_DOMAIN
+    return row["not_faithful"] == 0 and row["max_ulp"] != "inf" and row["max_ulp"] <= target
 
 
 def report(exhaustive: bool = False, names=None, n: int = DENSE, variants=("exact", "fast"),
@@ -197,15 +206,14 @@ def report(exhaustive: bool = False, names=None, n: int = DENSE, variants=("exac
                 row = measure(name, variant, sweep, n, exhaustive, runner)
                 t = _target(row)
                 row["target_ulp"] = t
-                row["meets_target"] = None if t is None else row["max_ulp"] <= t
+                row["meets_target"] = _meets(row, t)
                 rows.append(row)
     for row in rows:                     # strict JSON: an infinite error is the string "inf"
         for key, v in row.items():
             if isinstance(v, float) and not math.isfinite(v):
                 row[key] = "inf" if v > 0 else "nan"
     data = {"functions": rows, "dense_inputs": n, "seed": SEED,
-            "targets": {"reduced": TARGET_REDUCED, "domain": TARGET_DOMAIN,
-                        "domain_pow": TARGET_DOMAIN_POW}}
+            "targets": {"exact": "faithful (not_faithful 0, max ulp <= 1)"}}
     if not exhaustive and RECORDED.exists():
         data["exhaustive_recorded"] = [r for r in json.loads(RECORDED.read_text())["functions"]
                                        if r.get("method") == "exhaustive"]
@@ -234,7 +242,7 @@ def markdown(data: dict) -> str:
         f"Dense sweeps: {data['dense_inputs']} inputs, seed {data['seed']}.",
         "",
         "| function | variant | sweep | domain | inputs | max ulp | mean ulp | max ulp vs f64 "
-        "| rel bits | target | met |",
+        "| not faithful | rel bits | met |",
         "|---|---|---|---|---:|---:|---:|---:|---:|---:|---|",
     ]
     for r in data["functions"]:
@@ -243,11 +251,11 @@ def markdown(data: dict) -> str:
         lines.append(
             f"| {r['name']} | {r['variant']} | {r['sweep']} ({r['method']}) | {dom} | {r['inputs']} | "
             f"{_fmt(r['max_ulp'], '{:.0f}')} | {_fmt(r['mean_ulp'], '{:.4f}')} | "
-            f"{_fmt(r['max_ulp_f64'], '{:.3f}')} | {_fmt(r['rel_bits'], '{:.2f}')} | "
-            f"{_fmt(r['target_ulp'], '{}')} | {met} |")
+            f"{_fmt(r['max_ulp_f64'], '{:.3f}')} | {r['not_faithful']} | "
+            f"{_fmt(r['rel_bits'], '{:.2f}')} | {met} |")
     bad = [f"{r['name']}/{r['sweep']}" for r in data["functions"] if r["meets_target"] is False]
-    lines += ["", "Targets (issue 4, exact variants): <= 1 ulp on the reduced domains of sin, cos, "
-              "exp, exp2, log; <= 2 ulp over the stated domain (pow <= 4). "
+    lines += ["", "Target (issue 15, exact variants): faithful on every sweep (no result off the "
+              "two binary32 neighbours of the exact value: not faithful 0, max ulp <= 1). "
               + ("All met." if not bad else "Not met: " + ", ".join(bad) + ".")]
     recorded = data.get("exhaustive_recorded")
     if recorded:
@@ -257,12 +265,13 @@ def markdown(data: dict) -> str:
                   "tan through `mathlib.trig.on_reduced_domain`, the same bits without the "
                   "reduction those inputs skip).", "",
                   "| function | variant | domain | inputs | max ulp | mean ulp | max ulp vs f64 "
-                  "| rel bits |", "|---|---|---|---:|---:|---:|---:|---:|"]
+                  "| not faithful | rel bits |", "|---|---|---|---:|---:|---:|---:|---:|---:|"]
         for r in recorded:
             dom = f"[{r['domain'][0]:.4g}, {r['domain'][1]:.4g}]"
             lines.append(f"| {r['name']} | {r['variant']} | {dom} | {r['inputs']} | "
                          f"{_fmt(r['max_ulp'], '{:.0f}')} | {_fmt(r['mean_ulp'], '{:.4f}')} | "
-                         f"{_fmt(r['max_ulp_f64'], '{:.3f}')} | {_fmt(r['rel_bits'], '{:.2f}')} |")
+                         f"{_fmt(r['max_ulp_f64'], '{:.3f}')} | {r.get('not_faithful', '-')} | "
+                         f"{_fmt(r['rel_bits'], '{:.2f}')} |")
     return "\n".join(lines) + "\n"
 
 

@@ -11,7 +11,7 @@ Each row also carries the cycles by operation (``by_op``) and the share spent in
 ``+ - * /`` (the rest: conversions, ldexp/frexp, compares, selects, fixed-point ops).
 
 Summary: how many entries are within 30% of the paper (|ours/paper - 1| <= 0.30) and the
-median of ours/paper (the issue's targets: all within 30%, median within 15%).
+median of ours/paper (the targets: all within 30%, median within 10%).
 """
 from __future__ import annotations
 
@@ -24,7 +24,7 @@ from .paper import TABLE3_US, paper_cells
 LANES = (128, 64)
 VARIANTS = ("exact", "fast")
 TOLERANCE = 0.30
-MEDIAN_TOLERANCE = 0.15
+MEDIAN_TOLERANCE = 0.10
 
 #: one in-domain argument range per function (values are irrelevant to the cycles)
 _ARGS = {"asin": (-0.9, 0.9), "acos": (-0.9, 0.9), "log": (0.1, 10.0), "log2": (0.1, 10.0),
@@ -91,7 +91,7 @@ def summary(rs: list) -> dict:
             fast_exact[r["function"]] = r["cycles"] / exact["cycles"]
     return {"compared": len(ratios), "within_30pct": within, "median_ratio": median,
             "all_within_30pct": within == len(ratios),
-            "median_within_15pct": median is not None and abs(median - 1) <= MEDIAN_TOLERANCE,
+            "median_within_10pct": median is not None and abs(median - 1) <= MEDIAN_TOLERANCE,
             "fast_over_exact": fast_exact}
 
 
@@ -120,7 +120,7 @@ def markdown(data: dict) -> str:
     lines += [
         "",
         f"Within 30% of the paper: {s['within_30pct']} of {s['compared']} entries "
-        f"(target: all). Median ours/paper: {med} (target: within 15% of 1).",
+        f"(target: all). Median ours/paper: {med} (target: within 10% of 1).",
         "",
         "Fast / exact cycles: " + ", ".join(f"{k} {v:.2f}" for k, v in s["fast_over_exact"].items())
         + " (the paper's fast/exact ratios are 0.37-0.74).",

@@ -42,5 +42,5 @@ def test_summary_arithmetic():
             {"function": "b", "variant": "fast", "cycles": 6, "ratio": None}]
     s = T.summary(rows)
     assert s["compared"] == 3 and s["within_30pct"] == 2 and s["median_ratio"] == 1.0
-    assert s["all_within_30pct"] is False and s["median_within_15pct"] is True
+    assert s["all_within_30pct"] is False and s["median_within_10pct"] is True
     assert s["fast_over_exact"] == {"a": 0.5, "b": 0.75}

@@ -10,7 +10,10 @@ every CPU, unlike numpy's np.sin & co.): ``errors(y, f)`` gives, per input,
 * ``ulp_f64``: |y - f| / ulp32(f) with f the float64 value itself (``fitting.ulp``; finite
   f and y only);
 * ``rel``: |y - f| / |f| over the normal range of binary32 results (|f| >= 2^-126);
-* ``faithful``: y is one of the two binary32 neighbours of f (f itself when representable).
+* ``faithful``: y is one of the two binary32 neighbours of f (f itself when representable;
+  NaN for a NaN f).  With the reference within 4 float64 ulps of the exact value, this is
+  y's faithfulness to the exact value except where the exact value lies within 2^-27 ulp of
+  a binary32 number and y is 1 ulp off; ``ulp_f64`` < 1 - 2^-27 everywhere excludes that.
 
 mathlib is the code under test; it is imported when a function is evaluated (this module is
 a tool layered above mathlib, not part of fixedfloat's arithmetic).
@@ -83,7 +86,7 @@ def errors(y: np.ndarray, f: np.ndarray) -> dict:
     rel = np.zeros_like(f)
     nz = fin & (np.abs(f) >= 2.0 ** -126)        # relative error of normal results only
     rel[nz] = np.abs(y[nz].astype(np.float64) - f[nz]) / np.abs(f[nz])
-    return {"ulp": ulp, "ulp_f64": frac, "rel": rel}
+    return {"ulp": ulp, "ulp_f64": frac, "rel": rel, "faithful": faithful(y, f)}
 
 
 def rel_bits(max_rel: float):

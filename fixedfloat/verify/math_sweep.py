@@ -77,12 +77,23 @@ def _num(v: float):
     return v if math.isfinite(v) else ("inf" if v > 0 else "nan")
 
 
+#: inputs evaluated at a time within a chunk: numpy arrays of this size stay in the CPU's
+#: caches (2-3x faster per lane than whole 2^22-input chunks; the bits do not depend on it)
+BLOCK = 1 << 16
+
+
+def _blocked(fn, x):
+    return np.concatenate([fn(x[i:i + BLOCK]) for i in range(0, x.size, BLOCK)])
+
+
 def run_chunk(spec, task, start, stop) -> dict:
     x = inputs(task, start, stop)
     name, variant = task["function"], task["variant"]
-    y = (M.evaluate_reduced(name, variant, x) if task["sweep"] == "reduced"
-         else M.evaluate(name, variant, (x,)))
-    f = M.reference(name, (x,))
+    if task["sweep"] == "reduced":
+        y = _blocked(lambda b: M.evaluate_reduced(name, variant, b), x)
+    else:
+        y = _blocked(lambda b: M.evaluate(name, variant, (b,)), x)
+    f = _blocked(lambda b: M.reference(name, (b,)), x)
     e = M.errors(y, f)
     ulp = e["ulp"]
     fin = np.isfinite(ulp)
@@ -99,7 +110,7 @@ def run_chunk(spec, task, start, stop) -> dict:
             "ulp_sum": float(ulp[fin].sum()), "ulp_inf": bool((~fin).any()),
             "max_ulp": _num(float(ulp[i])), "argmax": [float(x[i])],
             "max_ulp_f64": float(e["ulp_f64"].max()), "max_rel": float(e["rel"].max()),
-            "not_faithful": int((~M.faithful(y, f)).sum()), "histogram": hist.tolist(),
+            "not_faithful": int((~e["faithful"]).sum()), "histogram": hist.tolist(),
             "worst": worst}
 
 

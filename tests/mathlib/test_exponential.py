@@ -1,10 +1,14 @@
-"""exp, exp2, log, log2, pow, sqrt: kernel bits vs fitting's reference evaluator, accuracy vs
-numpy float64, C99 special values, engines, data-independent cycles."""
+"""exp, exp2, log, log2, pow, sqrt: bits vs their documented fixed-point programs in Python
+integers (exact variants, logs) and fitting's reference evaluator (fast variants), accuracy vs
+the deterministic float64 references (fixedfloat.reference.libm), C99 special values,
+engines, data-independent cycles."""
 import numpy as np
 import pytest
 
 import fixedfloat as ff
 from fitting import kernels as K
+from fixedfloat.reference import libm
+from fixedfloat.verify.math_measure import errors
 from mathlib import exponential as E
 from mathlib.polynomial import kernel
 
@@ -70,10 +74,36 @@ def _reduced_log():
     return x.astype(F32)
 
 
+def _exp2_fixed_reference(T, variant):
+    """exp2's documented fixed-point program in Python integers, from t = T 2^-39:
+    k = round-half-even(t), u = t - k, u31 = floor(u 2^31), Horner with the kernel's
+    coefficients rounded half-even to 2^-30 (products floored), then exact: y = 2^30 +
+    floor(u31 p 2^-31), fast: y = p; (k, RN32(y 2^-30))."""
+    from fractions import Fraction
+    coef = [round(Fraction(float(np.uint32(int(c["bits"], 16)).view(F32))) * 2 ** 30)
+            for c in kernel("exp2", variant)["coefficients"]]
+    ks, ys = [], []
+    for t in T:
+        k = round(Fraction(t, 2 ** 39))                      # half-even
+        u31 = (t - k * 2 ** 39) >> 8
+        p = coef[-1]
+        for c in coef[-2::-1]:
+            p = ((p * u31) >> 31) + c
+        y = 2 ** 30 + ((u31 * p) >> 31) if variant == "exact" else p
+        ks.append(k)
+        ys.append(_rn32_fraction(Fraction(y, 2 ** 30)))
+    return np.array(ks), np.array(ys, dtype=F32)
+
+
 @pytest.mark.parametrize("variant", ["exact", "fast"])
-def test_exp2_reduced_domain_is_kernel_bits(variant):
-    x = _reduced_exp2()
-    want = K.evaluate(kernel("exp2", variant), x)
+def test_exp2_follows_its_fixed_point_program(variant):
+    x = np.concatenate([_reduced_exp2()[:20_000], sample(-150, 128, 20_000, 22),
+                        [127.99, -126.5, -149.7, 2.0 ** -40, -300.0, 300.0]]).astype(F32)
+    from fractions import Fraction
+    T = [min(max(round(Fraction(float(v)) * 2 ** 39), -2 ** 47), 2 ** 47 - 1) for v in x]
+    k, y = _exp2_fixed_reference(T, variant)
+    with np.errstate(over="ignore", under="ignore"):
+        want = np.ldexp(y, k.astype(np.int32))
     assert np.array_equal(bits(E.exp2(x, variant).to_numpy()), bits(want))
 
 
@@ -153,73 +183,80 @@ def test_log_kernels_flush_to_zero_exactly(kname):
 
 
 def _exp_reference_fixed(x):
-    """exp's documented fixed-point reduction, in Python integers: (k, u).  x -> fixed<40,32>
-    (half-even, saturated), log2(e) -> unsigned fixed<40,39> (half-even), the product
-    truncated to 2^-39, k its nearest-even integer, u = t - k."""
+    """exp's documented fixed-point reduction, in Python integers: (T, k, u) with
+    t = T 2^-39.  x -> fixed<40,32> (half-even, saturated), log2(e) -> unsigned fixed<40,39>
+    (half-even), the product truncated to 2^-39, k its nearest-even integer, u = t - k."""
     from decimal import Decimal, getcontext
     from fractions import Fraction
     getcontext().prec = 60
     log2e = round(Fraction(2 ** 39) / Fraction(Decimal(2).ln()))   # log2(e) in fixed<40,39>
-    ks, us = [], []
+    Ts, ks, us = [], [], []
     for v in x.astype(np.float64):
         X = min(max(round(Fraction(v) * 2 ** 32), -2 ** 39), 2 ** 39 - 1)
         T = (X * log2e) >> 32                           # 2^-71 -> 2^-39, truncated (floor)
         k = round(Fraction(T, 2 ** 39))                 # half-even
+        Ts.append(T)
         ks.append(k)
         us.append(float(Fraction(T - k * 2 ** 39, 2 ** 39)))
-    return np.array(ks), np.array(us).astype(F32)     # float64 exact (<= 41 bits) -> RN32
+    return Ts, np.array(ks), np.array(us).astype(F32)  # float64 exact (<= 41 bits) -> RN32
 
 
 @pytest.mark.parametrize("variant", ["exact", "fast"])
-def test_exp_follows_its_fixed_point_reduction(variant):
+def test_exp_follows_its_fixed_point_program(variant):
     x = np.concatenate([sample(-0.35, 0.35, 3000, 3), sample(-104, 89, 3000, 4),
                         [0.0, 88.72, -103.9, 1e-20, -1e-9, 127.9, -128.5, 3e38, -3e38]]).astype(F32)
-    k, u = _exp_reference_fixed(x)
-    with np.errstate(over="ignore"):
-        want = np.ldexp(K.evaluate(kernel("exp2", variant), u), k.astype(np.int32))
+    T, k, u = _exp_reference_fixed(x)
+    y = _exp2_fixed_reference(T, variant)[1]
+    with np.errstate(over="ignore", under="ignore"):
+        want = np.ldexp(y, k.astype(np.int32))
     assert np.array_equal(bits(E.exp(x, variant).to_numpy()), bits(want))
 
 
-# -- accuracy against numpy float64 ----------------------------------------------------------
+# -- accuracy against the deterministic float64 references ----------------------------------
 def _ref(name, x):
-    x = x.astype(np.float64)
-    with np.errstate(all="ignore"):
-        return {"exp": np.exp, "exp2": np.exp2, "log": np.log, "log2": np.log2,
-                "sqrt": np.sqrt}[name](x)
+    return libm.REFERENCES[name](x.astype(np.float64))
 
 
 REDUCED = {"exp2": (-0.5, 0.5), "exp": (-0.34657, 0.34657),
            "log": (float(LOG_LO), float(LOG_HI)), "log2": (float(LOG_LO), float(LOG_HI))}
 
 
+def assert_faithful(y, f):
+    """Every result one of the two binary32 neighbours of the reference (NaN for NaN), and
+    within 0.8 ulp of it (the exact variants' documented bounds: 0.56 ulp for normal results,
+    0.76 where a subnormal result is rounded a second time)."""
+    e = errors(y, f)
+    bad = np.flatnonzero(~e["faithful"])
+    assert bad.size == 0, (bad.size, y[bad[:5]], f[bad[:5]])
+    assert e["ulp_f64"].max() < 0.8, e["ulp_f64"].max()
+
+
 @pytest.mark.parametrize("name", ["exp2", "exp", "log", "log2"])
-def test_exact_within_one_ulp_on_reduced_domain(name):
+def test_exact_faithful_on_reduced_domain(name):
     x = sample(*REDUCED[name], 300_000, 5)
-    assert ulp_dist(E.FUNCTIONS[name](x).to_numpy(), _ref(name, x)).max() <= 1
+    assert_faithful(E.FUNCTIONS[name](x).to_numpy(), _ref(name, x))
 
 
 @pytest.mark.parametrize("name", ["exp2", "exp", "log", "log2", "sqrt"])
-def test_exact_within_two_ulp_on_stated_domain(name):
+def test_exact_faithful_on_stated_domain(name):
     lo, hi = E.DOMAINS[name]
     if lo > 0:
         x = np.concatenate([bits_sample(lo, hi, 200_000, 6), sample(0, 100, 100_000, 7)])
     else:
         x = np.concatenate([sample(lo, hi, 200_000, 8), sample(-1, 1, 50_000, 9)])
     x = x.astype(F32)
-    assert ulp_dist(E.FUNCTIONS[name](x).to_numpy(), _ref(name, x)).max() <= 2
+    assert_faithful(E.FUNCTIONS[name](x).to_numpy(), _ref(name, x))
 
 
-def test_pow_within_two_ulp():
+def test_pow_faithful():
     x = np.concatenate([bits_sample(1e-30, 1e30, 100_000, 10), sample(0.5, 2.0, 100_000, 11)])
     t = np.random.default_rng(12).uniform(-149, 127, x.size)
-    y = (t / np.log2(x.astype(np.float64))).astype(F32)
-    ref = np.power(x.astype(np.float64), y.astype(np.float64))
-    assert ulp_dist(E.pow(x, y).to_numpy(), ref).max() <= 2      # target 4; measured 1
+    y = (t / libm.log2(x.astype(np.float64))).astype(F32)
+    assert_faithful(E.pow(x, y).to_numpy(), libm.pow(x.astype(np.float64), y.astype(np.float64)))
     # negative x with integer y, small integer powers
     xi = -sample(0.25, 4.0, 20_000, 13)
     yi = np.random.default_rng(14).integers(-40, 41, xi.size).astype(F32)
-    ref = np.power(xi.astype(np.float64), yi.astype(np.float64))
-    assert ulp_dist(E.pow(xi, yi).to_numpy(), ref).max() <= 2
+    assert_faithful(E.pow(xi, yi).to_numpy(), libm.pow(xi.astype(np.float64), yi.astype(np.float64)))
 
 
 @pytest.mark.parametrize("name", ["exp2", "exp", "log", "log2"])

@@ -1,15 +1,28 @@
-"""mathlib.inverse_trig: asin, acos, atan, atan2 against numpy float64, special values per
-C99 Annex F, engines and cycles."""
+"""mathlib.inverse_trig (asin, acos) and mathlib.arctan (atan, atan2) against the deterministic
+float64 references (fixedfloat.reference.libm), special values per C99 Annex F, engines and
+cycles."""
 import numpy as np
 import pytest
 
 import fixedfloat as ff
 import mathlib
+from fixedfloat.reference import libm
+from fixedfloat.verify.math_measure import errors
 from mathlib import polynomial
 
 INF, NAN = np.inf, np.nan
 PI = np.pi
-REF1 = {"asin": np.arcsin, "acos": np.arccos, "atan": np.arctan}
+REF1 = {"asin": libm.asin, "acos": libm.acos, "atan": libm.atan}
+
+
+def assert_faithful(y, f, bound=0.65):
+    """Every result one of the two binary32 neighbours of the reference, and within ``bound``
+    ulp of it (0.65: measured at most 0.63 for normal results; 0.8 for atan2, whose subnormal
+    results are rounded twice)."""
+    e = errors(y, f)
+    bad = np.flatnonzero(~e["faithful"])
+    assert bad.size == 0, (bad.size, y[bad[:5]], f[bad[:5]])
+    assert e["ulp_f64"].max() < bound, e["ulp_f64"].max()
 
 
 def _call(name, args, variant="exact"):
@@ -80,10 +93,9 @@ def _wide_sample(rng, h, n=10000):
 
 
 @pytest.mark.parametrize("name", ["asin", "acos", "atan"])
-def test_exact_within_two_ulp(name, rng, h):
+def test_exact_faithful(name, rng, h):
     x = _unit_sample(rng, h) if name != "atan" else _wide_sample(rng, h)
-    err = h.ulp_error(_call(name, [x]).to_numpy(), REF1[name](x.astype(np.float64)))
-    assert err.max() <= 2.0, (err.max(), x[err.argmax()])
+    assert_faithful(_call(name, [x]).to_numpy(), REF1[name](x.astype(np.float64)))
 
 
 def _pairs(rng, h, n=8000):
@@ -92,11 +104,10 @@ def _pairs(rng, h, n=8000):
     return y, x
 
 
-def test_atan2_within_two_ulp(rng, h):
+def test_atan2_faithful(rng, h):
     y, x = _pairs(rng, h)
-    err = h.ulp_error(mathlib.atan2(y, x).to_numpy(),
-                      np.arctan2(y.astype(np.float64), x.astype(np.float64)))
-    assert err.max() <= 2.0, (err.max(), y[err.argmax()], x[err.argmax()])
+    assert_faithful(mathlib.atan2(y, x).to_numpy(),
+                    libm.atan2(y.astype(np.float64), x.astype(np.float64)), 0.8)
 
 
 @pytest.mark.parametrize("name", ["asin", "acos", "atan", "atan2"])
@@ -107,7 +118,7 @@ def test_fast_relative_error_is_the_kernels(name, rng, h):
     if name == "atan2":
         y, x = _pairs(rng, h, 3000)
         got = mathlib.atan2(y, x, "fast").to_numpy()
-        ref = np.arctan2(y.astype(np.float64), x.astype(np.float64))
+        ref = libm.atan2(y.astype(np.float64), x.astype(np.float64))
     else:
         x = _unit_sample(rng, h, 3000) if kern == "asin" else _wide_sample(rng, h, 3000)
         got = _call(name, [x], "fast").to_numpy()
@@ -160,18 +171,16 @@ def test_fast_is_cheaper_and_variant_checked(name, nargs):
         _call(name, [[0.25]] * nargs, "EXACT")
 
 
-@pytest.mark.parametrize("name,variant,kern,top",
-                         [("asin", "exact", "asin", 0.5), ("asin", "fast", "asin", 0.5),
-                          ("atan", "exact", "atan_r", 7 / 16), ("atan", "fast", "atan", 1.0)])
-def test_on_the_kernel_domain_the_function_is_the_kernel(name, variant, kern, top, rng, h):
-    """|x| <= 1/2 (asin), |x| < 7/16 (atan exact: the first piece of its reduction, t = x),
-    |x| < 1 (atan fast): the same bits as fitting.kernels.evaluate."""
+@pytest.mark.parametrize("name,kern,top", [("asin", "asin", 0.5), ("atan", "atan", 1.0)])
+def test_fast_on_the_kernel_domain_is_the_kernel(name, kern, top, rng, h):
+    """fast, |x| <= 1/2 (asin), |x| < 1 (atan): the same bits as fitting.kernels.evaluate.
+    (exact: the kernels in fixed point, tests/mathlib/test_fixed_kernels.py.)"""
     from fitting import kernels
     x = np.concatenate([rng.uniform(-top, top, 3000), h.random_finite(rng, 1000, 0x3EDFFFFF)])
     x = x.astype(np.float32)
     x = x[(x != 0) & (np.abs(x) != top)]
-    want = kernels.evaluate(polynomial.kernel(kern, variant), x)
-    assert h.same_bits(_call(name, [x], variant).to_numpy(), want)
+    want = kernels.evaluate(polynomial.kernel(kern, "fast"), x)
+    assert h.same_bits(_call(name, [x], "fast").to_numpy(), want)
 
 
 def _around(values, n=40):
@@ -186,8 +195,7 @@ def test_atan_across_its_piece_splits(h):
     """Both sides of the splits of the exact reduction, 1/2 and 2 (a wrong piece constant or a
     lost Sterbenz subtraction shows as a large error there), and around 1 (t = 0)."""
     x = _around([0.5, 1.0, 2.0])
-    err = h.ulp_error(mathlib.atan(x).to_numpy(), np.arctan(x.astype(np.float64)))
-    assert err.max() <= 2.0, (err.max(), x[err.argmax()])
+    assert_faithful(mathlib.atan(x).to_numpy(), libm.atan(x.astype(np.float64)))
 
 
 @pytest.mark.parametrize("scale", [1.0, 2.0 ** 126, 2.0 ** -140])   # mid, huge, subnormal
@@ -202,6 +210,5 @@ def test_atan2_across_its_piece_splits(scale, rng, h):
     for sy, sx in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
         for a, b in ((y, x), (x, y)):                       # |y| < |x| and |y| > |x|
             a, b = np.float32(sy) * a, np.float32(sx) * b
-            err = h.ulp_error(mathlib.atan2(a, b).to_numpy(),
-                              np.arctan2(a.astype(np.float64), b.astype(np.float64)))
-            assert err.max() <= 2.0, (err.max(), a[err.argmax()], b[err.argmax()])
+            assert_faithful(mathlib.atan2(a, b).to_numpy(),
+                            libm.atan2(a.astype(np.float64), b.astype(np.float64)), 0.8)

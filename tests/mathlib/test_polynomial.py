@@ -27,18 +27,6 @@ def test_bits_equal_reference_evaluator(name, variant, rng, h):
     assert h.same_bits(got, want)
 
 
-@pytest.mark.parametrize("name", ["sin", "tan", "asin", "atan", "exp2", "log2", "ln"])
-def test_parts_sum_to_the_kernel(name, rng, h):
-    u = _sample(name, "exact", rng, 500)
-    head, tail = polynomial.evaluate_parts(name, "exact", u)
-    assert h.same_bits((head + tail).to_numpy(), reference.evaluate(polynomial.kernel(name, "exact"), u))
-
-
-def test_parts_refuse_forms_without_a_final_add():
-    with pytest.raises(ValueError, match="cosw"):
-        polynomial.evaluate_parts("cos", "exact", [0.5])
-
-
 def test_microcode_engine_gives_the_same_bits(rng, h):
     u = _sample("cos", "exact", rng, 200)
     with ff.engine("microcode"):
@@ -73,7 +61,7 @@ def test_registry_covers_the_functions_with_domains():
     assert mathlib.sin is mathlib.FUNCTIONS["sin"]
 
 
-@pytest.mark.parametrize("variant", ["exact", "fast"])
+@pytest.mark.parametrize("variant", ["fast"])
 def test_merged_sin_cos_pass_is_each_kernel_per_lane(variant, rng, h):
     """One Horner pass with per-lane coefficients gives, lane by lane, the bits of the sin
     kernel or of the cos kernel (fitting's reference evaluator), zeros included."""
@@ -90,8 +78,10 @@ def test_merged_sin_cos_pass_is_each_kernel_per_lane(variant, rng, h):
                                                                 variant), u))
 
 
-@pytest.mark.parametrize("variant", ["exact", "fast"])
+@pytest.mark.parametrize("variant", ["fast"])
 def test_merged_pass_is_cheaper_than_both_kernels(variant):
+    with pytest.raises(ValueError, match="fixed point"):
+        polynomial.evaluate_sin_or_cos("exact", np.float32([0.5]), np.array([True]))
     u, pick = np.float32([0.25, 0.5]), np.array([True, False])
     with ff.count_cycles() as merged:
         polynomial.evaluate_sin_or_cos(variant, u, pick)
@@ -99,15 +89,6 @@ def test_merged_pass_is_cheaper_than_both_kernels(variant):
         polynomial.evaluate("sin", variant, u)
         polynomial.evaluate("cos", variant, u)
     assert merged.cycles < both.cycles
-
-
-@pytest.mark.parametrize("name", ["tan", "atan_r", "asin"])
-def test_parts_with_x2(name, rng, h):
-    u = _sample(name, "exact", rng, 500)
-    head, tail, x2 = polynomial.evaluate_parts_x2(name, "exact", u)
-    assert h.same_bits(x2.to_numpy(), u * u)                      # numpy float32 square
-    assert h.same_bits((head + tail).to_numpy(),
-                       reference.evaluate(polynomial.kernel(name, "exact"), u))
 
 
 # -- flush-to-zero multiplies (Table 3's cheaper routine; the bits must not change) ---------
@@ -129,7 +110,7 @@ def test_ftz_horner_gives_the_same_bits(name, variant, rng, h):
     assert h.same_bits(got, polynomial.evaluate(name, variant, u).to_numpy())
 
 
-@pytest.mark.parametrize("variant", ["exact", "fast"])
+@pytest.mark.parametrize("variant", ["fast"])
 def test_ftz_horner_merged_sin_cos_gives_the_same_bits(variant, rng, h):
     """The merged sin/cos pass with ftz="horner" (what mathlib.sin/cos run) == the IEEE pass
     == fitting's reference evaluator, lane by lane, tiny and subnormal arguments included."""
@@ -161,7 +142,7 @@ def test_ftz_levels_are_checked():
     with pytest.raises(ValueError, match="ftz='all' is defined"):
         polynomial.evaluate("sin", "exact", u, ftz="all")
     with pytest.raises(ValueError, match="ftz False or 'horner'"):
-        polynomial.evaluate_parts("tan", "exact", u, ftz="all")
+        polynomial.evaluate_sin_or_cos("fast", u, np.array([True]), ftz="all")
 
 
 def test_ftz_multiplies_are_cheaper():

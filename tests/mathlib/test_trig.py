@@ -1,5 +1,6 @@
-"""mathlib.trig: sin, cos, tan against exact rationals (the reduction) and numpy float64
-(the values), special values as C's libm, engines and cycles."""
+"""mathlib.trig: sin, cos, tan against exact rationals (the reductions) and the deterministic
+float64 references (fixedfloat.reference.libm: the values), special values as C's libm,
+engines and cycles."""
 from fractions import Fraction
 
 import numpy as np
@@ -7,9 +8,11 @@ import pytest
 
 import fixedfloat as ff
 import mathlib
+from fixedfloat.reference import libm
+from fixedfloat.verify.math_measure import errors
 from mathlib import polynomial, trig
 
-REF = {"sin": np.sin, "cos": np.cos, "tan": np.tan}
+REF = {"sin": libm.sin, "cos": libm.cos, "tan": libm.tan}
 FUNCS = sorted(REF)
 PIO4 = np.uint32(0x3F490FDB).view(np.float32)          # RN32(pi/4), the kernels' bound
 
@@ -31,27 +34,32 @@ def _reduction_sample(rng):
     return np.concatenate([x, -x, [worst, -worst]]).astype(np.float32)
 
 
-def test_reduction_is_correctly_rounded_in_every_binade(rng, h):
+def test_reductions_in_every_binade(rng, h):
+    """k exact; the fixed u (exact variants) within 2^-59 + 2^-39 |r| of the exact reduced
+    argument r; the binary32 u (fast variants) its rounding, within half an ulp (+1/64)."""
     x = _reduction_sample(rng)
-    k, u, lo = trig.reduce_pio2(x, tail=True)
+    k, u = trig.reduce_pio2(x)
+    kf, uf = trig.reduce_pio2_fixed(x)
+    assert np.array_equal(k, kf)
     pio2 = h.PI / 2
-    for xi, ki, ui, li in zip(x, k, u.to_numpy(), lo.to_numpy()):
+    for xi, ki, ui, fi in zip(x, k, u.to_numpy(), uf.raw):
         X = Fraction(float(xi))
         n = round(X / pio2)
         r = X - n * pio2                                    # exact reduced argument
         assert ki == n % 4, (xi, ki, n)
         e = Fraction(2) ** (int(np.frexp(float(r))[1]) - 1 - 23)   # ulp of r's binade
         assert abs(Fraction(float(ui)) - r) <= e / 2 * (1 + Fraction(1, 64)), (xi, ui, float(r))
-        lo_ = Fraction(float(li))
-        assert abs(Fraction(float(ui)) + lo_ - r) <= (Fraction(2) ** -59 + abs(r) * 2 ** -38
-                                                      + abs(lo_) * 2 ** -24)
+        assert abs(Fraction(int(fi), 2 ** 60) - r) <= Fraction(2) ** -59 + abs(r) * 2 ** -39
 
 
 def test_reduction_leaves_the_kernel_domain_alone(rng, h):
     x = rng.uniform(-float(PIO4), float(PIO4), 500).astype(np.float32)
-    x = np.concatenate([x, [PIO4, -PIO4, 0.0, -0.0, 1e-45]]).astype(np.float32)
+    x = np.concatenate([x, [PIO4, -PIO4, 0.0, -0.0, 1e-45, 2.0 ** -36]]).astype(np.float32)
     k, u = trig.reduce_pio2(x)
     assert not k.any() and h.same_bits(u.to_numpy(), x)
+    k, u = trig.reduce_pio2_fixed(x)
+    exact = np.abs(x) >= 2.0 ** -36                          # fixed<62,60> holds these exactly
+    assert not k.any() and np.array_equal(u.to_float()[exact], x[exact].astype(np.float64))
 
 
 # (function, input bits, expected output bits, holds for the fast variant too)
@@ -91,21 +99,27 @@ def _full_domain(rng, h, n=12000):
                            rng.uniform(-1e6, 1e6, n // 4).astype(np.float32)])
 
 
-@pytest.mark.parametrize("name", ["sin", "cos"])
-def test_exact_within_one_ulp_on_the_reduced_domain(name, rng, h):
-    x = np.concatenate([rng.uniform(-float(PIO4), float(PIO4), 20000),
-                        h.random_finite(rng, 5000, max_bits=0x3F490FDB)]).astype(np.float32)
-    y = mathlib.FUNCTIONS[name](x).to_numpy()
-    err = h.ulp_error(y, REF[name](x.astype(np.float64)))
-    assert err.max() <= 1.0, (err.max(), x[err.argmax()])
+def assert_faithful(y, f):
+    """Every result one of the two binary32 neighbours of the reference, and within 0.53 ulp
+    of it (the fixed-point kernels' approximation and evaluation errors are < 0.03 ulp)."""
+    e = errors(y, f)
+    bad = np.flatnonzero(~e["faithful"])
+    assert bad.size == 0, (bad.size, y[bad[:5]], f[bad[:5]])
+    assert e["ulp_f64"].max() < 0.53, e["ulp_f64"].max()
 
 
 @pytest.mark.parametrize("name", FUNCS)
-def test_exact_within_two_ulp_everywhere(name, rng, h):
+def test_exact_faithful_on_the_reduced_domain(name, rng, h):
+    x = np.concatenate([rng.uniform(-float(PIO4), float(PIO4), 20000),
+                        h.random_finite(rng, 5000, max_bits=0x3F490FDB)]).astype(np.float32)
+    assert_faithful(mathlib.FUNCTIONS[name](x).to_numpy(), REF[name](x.astype(np.float64)))
+
+
+@pytest.mark.parametrize("name", FUNCS)
+def test_exact_faithful_everywhere(name, rng, h):
     x = _full_domain(rng, h)
-    y = mathlib.FUNCTIONS[name](x).to_numpy()
-    err = h.ulp_error(y, REF[name](x.astype(np.float64)))
-    assert err.max() <= 2.0, (err.max(), x[err.argmax()])
+    x = np.concatenate([x, [np.float32(16367173 * 2.0 ** 72)]]).astype(np.float32)
+    assert_faithful(mathlib.FUNCTIONS[name](x).to_numpy(), REF[name](x.astype(np.float64)))
 
 
 @pytest.mark.parametrize("name", FUNCS)
@@ -172,15 +186,15 @@ def test_bad_variant_and_input_types():
 
 
 @pytest.mark.parametrize("name", FUNCS)
-@pytest.mark.parametrize("variant", ["exact", "fast"])
-def test_on_the_kernel_domain_the_function_is_the_kernel(name, variant, rng, h):
-    """|x| <= RN32(pi/4): the same bits as fitting.kernels.evaluate (zeros aside)."""
+def test_fast_on_the_kernel_domain_is_the_kernel(name, rng, h):
+    """fast, |x| <= RN32(pi/4): the same bits as fitting.kernels.evaluate (zeros aside).
+    (exact: the kernel in fixed point, tests/mathlib/test_fixed_kernels.py.)"""
     from fitting import kernels
     x = np.concatenate([rng.uniform(-float(PIO4), float(PIO4), 3000),
                         h.random_finite(rng, 1000, max_bits=0x3F490FDB)]).astype(np.float32)
     x = x[x != 0]
-    want = kernels.evaluate(polynomial.kernel(name, variant), x)
-    assert h.same_bits(mathlib.FUNCTIONS[name](x, variant).to_numpy(), want)
+    want = kernels.evaluate(polynomial.kernel(name, "fast"), x)
+    assert h.same_bits(mathlib.FUNCTIONS[name](x, "fast").to_numpy(), want)
 
 
 @pytest.mark.parametrize("name", FUNCS)

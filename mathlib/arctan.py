@@ -1,0 +1,205 @@
+"""atan and atan2 of binary32 ``Float`` values (seed 6.1.4, Table 3).
+
+Reductions (as fitting/functions.py states for the ``atan_r`` kernel of
+``mathlib/polynomials.json``, k(t) = t + t^3 P(t^2) on |t| <= 1/2):
+
+* atan, a = |x| in three pieces split at 1/2 and 2: t = a (a < 1/2), t = (a - 1)/(a + 1) and
+  atan = pi/4 + k(t) (1/2 <= a < 2, |t| <= 1/3), t = -1/a and atan = pi/2 + k(t) (a >= 2);
+  the sign of x last.
+* atan2(y, x): num = min(|x|,|y|) <= den = max(|x|,|y|), A = atan(num/den) in two pieces
+  (num/den below 1/2: k(num/den); above: pi/4 + k((num - den)/(num + den))), then by the
+  octant r = A, pi/2 - A, pi - A or pi/2 + A, and the sign of y (C99 Annex F special cases
+  from the same formula with A = 0 for zeros and A = pi/4 for two infinities).
+
+exact variants, in fixed point (``mathlib.fixed_kernels``): the one division each needs is
+a fixed-point division of exact integers (significands), k(t) = t (1 + Q(t^2)) with
+Q = t^2 P(t^2), offsets as fixed-point angles, one rounding at the end; where the result
+is the kernel itself near 0 (atan's first piece, atan2's first octant and piece) the head
+keeps relative precision (a binary32 head, or the quotient's significand and an ldexp).
+fast variants: binary32: the fast atan kernel (on [-1, 1]) at x or 1/x, resp. at num/den,
+x*x and Horner multiplies flushing to zero (``ftz="horner"``: the same bits by
+``mathlib.polynomial.check_ftz_horner``).
+
+Every path is computed and selected per lane (cycles independent of the data).
+Special values as C's libm: NaN -> NaN (quieted); atan(+-0) = +-0, atan(+-inf) = +-pi/2;
+atan2 per C99 F.9.1.4 (signed zeros, infinities).  Stated domain: every binary32.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+import fixedfloat as ff
+from fixedfloat import Fixed, FixedFormat, from_fixed, to_fixed, where
+
+from . import fixed_kernels as FK
+from .bits import bits_as_fixed, quiet_nan, signbit
+from .constants import fixed_pi
+from .polynomial import as_float32, check_variant, const, evaluate
+
+__all__ = ["atan", "atan2", "shift_right_by"]
+
+_PIO2_HI = const(np.float32(np.pi / 2))       # RN32 of pi/2 and pi (float64 values: exact
+_PI_HI = const(np.float32(np.pi))             # to 2^-53, far below binary32's rounding)
+_ZERO, _ONE = const(0.0), const(1.0)
+
+_U16 = FixedFormat(16, 0, False)
+_SPLIT_HI16 = (0x3F00, 0x4000)               # high halves of 1/2 and 2 (low halves 0)
+_A_FMT = FixedFormat(32, 31, False)          # a in [0, 2), exact for a >= 2^-7
+_T_FMT = FixedFormat(32, 31)                 # t, |t| < 1
+_NUM_FMT = FixedFormat(32, 30)               # a - 1 in [-1/2, 1), or -1 (exact: a's ulp >= 2^-24)
+_DEN_FMT = FixedFormat(32, 30, False)        # a + 1 in [3/2, 3), or Ma 2^-23 in [1, 2)
+_ONE_NUM = Fixed.from_raw(np.array(1 << 30), _NUM_FMT)
+_MINUS_ONE_NUM = Fixed.from_raw(np.array(-(1 << 30)), _NUM_FMT)
+_E8 = FixedFormat(8, 0, False)
+_M24 = FixedFormat(24, 0, False)
+_LOW23 = FixedFormat(23, 0, False)
+_PIO4_U = fixed_pi(1, 4, FK.U_FMT)
+_PIO2_U = fixed_pi(1, 2, FK.U_FMT)
+_ZERO_U = Fixed.from_raw(np.array(0), FK.U_FMT)
+_ZERO_R = Fixed.from_raw(np.array(0), FK.R_FMT)
+_PIO4_R = fixed_pi(1, 4, FK.R_FMT)
+_PIO2_R = fixed_pi(1, 2, FK.R_FMT)
+_PI_R = fixed_pi(1, 1, FK.R_FMT)
+
+
+def shift_right_by(v: Fixed, n: Fixed, stages=(16, 8, 4, 2, 1)) -> Fixed:
+    """v >> n (floor) for a per-lane shift count n (an unsigned 8-bit Fixed, 0 <= n <
+    2 * stages[0]): a log shifter, one shift-and-select per stage, the count's bits taken
+    off by compare-and-subtract (no data-dependent control flow)."""
+    for k in stages:
+        c = n >= k
+        v = where(c, ff.shift(v, k, left=False), v)
+        if k > 1:
+            n = where(c, ff.sub(n, k, out=n.fmt), n)
+    return v
+
+
+def _atan_exact(x):
+    """atan(x), the pieces of ``_atan_reduce`` in fixed point: a = |x|;
+    a < 1/2: a + a Q(a^2) (binary32 head a: relative precision for tiny a);
+    1/2 <= a < 2: pi/4 + t (1 + Q(t^2)), t = (a - 1)/(a + 1) by one fixed-point division
+    (both operands exact, t truncated to 2^-31);
+    a >= 2: pi/2 + t (1 + Q(t^2)), t = -1/a = (-2^23/Ma) 2^(127 - be) from a's significand
+    Ma and biased exponent be: the same division (its operands selected per lane), then a
+    log shift (t = 0 for be > 158, where |t| < 2^-31).
+    Q = t^2 P(t^2) of the atan_r kernel in fixed point.  Pieces 1 and 2 need absolute
+    precision only (results >= 0.46): t's 2^-31 truncation costs < 0.02 ulp.  One rounding
+    (piece 0: two, head and x Q, < 0.03 ulp for the second)."""
+    ax = abs(x)
+    X = bits_as_fixed(ax)
+    hi16 = ff.cast(ff.shift(X, 16, left=False), _U16)
+    mid, big = (hi16 >= v for v in _SPLIT_HI16)
+    a = to_fixed(ax, _A_FMT, overflow="saturate")              # exact for 2^-7 <= a < 2
+    ma = ff.add(ff.cast(X, _LOW23), 1 << 23, out=_M24)          # a's significand (a >= 2)
+    num = where(big, _MINUS_ONE_NUM, ff.sub(a, _ONE_NUM, out=_NUM_FMT))
+    den = where(big, Fixed.from_raw(ma.raw << 7, _DEN_FMT), ff.add(a, _ONE_NUM, out=_DEN_FMT))
+    q = ff.div(num, den, out=_T_FMT)
+    be = ff.cast(ff.shift(X, 23, left=False), _E8)
+    n = ff.sub(be, 127, out=_E8)                               # 1..128 on the a >= 2 lanes
+    far = n >= 32
+    t2 = where(far, Fixed.from_raw(np.array(0), _T_FMT), shift_right_by(q, n))
+    t = where(big, t2, where(mid, q, ff.cast(a, _T_FMT)))
+    onep = FK.one_plus_ratio("atan_r", ff.mul(t, t, out=FK.X2_FMT))
+    off = where(big, _PIO2_U, where(mid, _PIO4_U, _ZERO_U))
+    r = from_fixed(ff.add(off, ff.mul(t, onep, out=FK.U_FMT), out=FK.U_FMT))
+    qf = from_fixed(ff.sub(onep, FK.ONE_Q, out=FK.Q_FMT))
+    y = where(mid, r, ax + ax * qf)                           # IEEE: subnormal a stays a
+    y = where(signbit(x), -y, y)
+    return where(X <= 0x7F800000, y, quiet_nan(x))
+
+
+_Q30 = FixedFormat(32, 30)                   # Mn/Md in (1/2, 2)
+_INT27 = FixedFormat(27, 0)                  # significand sums and differences (< 3 2^24)
+_D_FMT = FixedFormat(16, 0)                  # frexp's exponent difference
+
+
+def _atan2_exact(y, x, ay, ax, swap, num, den):
+    """atan2 with A = atan(num/den), num = min(|x|,|y|) <= den = max, in fixed point: num and
+    den normalised by frexp (subnormals included), num/den = (Mn/Md) 2^d with the 24-bit
+    significands Mn, Md and d = en - ed <= 0;
+    piece A (num/den < 1/2): q = Mn/Md (one fixed division), A = q 2^d (1 + Q((q 2^d)^2));
+    piece B (num/den >= 1/2: d = 0, or d = -1 with Mn >= Md): t = (Mn 2^d - Md)/(Mn 2^d + Md)
+    in [-1/3, 0] exactly from the integers (the same division), A = pi/4 + t (1 + Q(t^2)).
+    Q = t^2 P(t^2) of the atan_r kernel (t = q 2^d by a log shift: 0 below 2^-31).
+    The octant gives r = K + g A (K = 0, pi/2, pi; g = +-1) in fixed point (absolute
+    precision: r >= 0.46 or r = A of piece B), except for K = 0, g = +1, piece A, where
+    r = A = (q (1 + Q)) 2^d keeps q's relative precision (tiny quotients too): one
+    conversion, one ldexp by d there (0 elsewhere).  Zeros, infinities: A = 0, or pi/4 for
+    two infinities; NaN in, quiet NaN out."""
+    (mn, en), (md, ed) = ff.frexp(num), ff.frexp(den)
+    Mn = ff.add(ff.cast(bits_as_fixed(mn), _LOW23), 1 << 23, out=_INT27)
+    Md = ff.add(ff.cast(bits_as_fixed(md), _LOW23), 1 << 23, out=_INT27)
+    d = ff.sub(en, ed, out=_D_FMT)                              # <= 0 (0 for zeros, infs)
+    same = d == 0
+    near = ff.flag_or(same, ff.flag_and(d == -1, Mn >= Md))     # num/den >= 1/2: piece B
+    md2 = where(same, Md, ff.shift(Md, 1, left=True))           # Md 2^-d on B lanes
+    N = where(near, ff.sub(Mn, md2, out=_INT27), Mn)
+    D = where(near, ff.add(Mn, md2, out=_INT27), Md)
+    q = ff.div(Fixed.from_raw(N.raw, FixedFormat(27, 24)), Fixed.from_raw(D.raw, FixedFormat(27, 24)),
+               out=_Q30)
+    nd = ff.cast(ff.minimum(ff.neg(d, out=_D_FMT), 40), _E8)    # -d, clamped
+    qa = ff.cast(shift_right_by(q, nd, stages=(32, 16, 8, 4, 2, 1)), _T_FMT)   # q 2^d < 1/2
+    nb = bits_as_fixed(num)
+    zero = ff.flag_or(nb == 0, ff.flag_and(nb < 0x7F800000, bits_as_fixed(den) == 0x7F800000))
+    both_inf = ff.flag_and(nb == 0x7F800000, bits_as_fixed(den) == 0x7F800000)
+    t0 = Fixed.from_raw(np.array(0), _T_FMT)
+    t = where(ff.flag_or(zero, both_inf), t0, where(near, ff.cast(q, _T_FMT), qa))
+    onep = FK.one_plus_ratio("atan_r", ff.mul(t, t, out=FK.X2_FMT))
+    piece_b = ff.flag_or(ff.flag_and(near, ff.flag_not(zero)), both_inf)
+    A = ff.add(where(piece_b, _PIO4_R, _ZERO_R), ff.mul(t, onep, out=FK.R_FMT), out=FK.R_FMT)
+    xneg = signbit(x)
+    # octant (swap, x < 0) -> K, g: (F,F) 0 +, (F,T) pi -, (T,F) pi/2 -, (T,T) pi/2 +
+    K = where(swap, _PIO2_R, where(xneg, _PI_R, _ZERO_R))
+    r = ff.add(K, where(ff.flag_xor(swap, xneg), ff.neg(A, out=FK.R_FMT), A), out=FK.R_FMT)
+    rel = ff.flag_and(ff.flag_not(ff.flag_or(swap, xneg)),
+                      ff.flag_not(ff.flag_or(near, ff.flag_or(zero, both_inf))))
+    v = where(rel, ff.mul(q, onep, out=FK.R_FMT), r)
+    out = ff.ldexp(from_fixed(v), where(rel, d, Fixed.from_raw(np.array(0), _D_FMT)))
+    out = where(signbit(y), -out, out)
+    nan_y = bits_as_fixed(ay) > 0x7F800000
+    nan = ff.flag_or(nan_y, bits_as_fixed(ax) > 0x7F800000)
+    return where(nan, quiet_nan(where(nan_y, y, x)), out)
+
+
+def atan(x, variant: str = "exact") -> ff.Float:
+    """atan(x), binary32, every x (atan(+-inf) = +-pi/2); exact: faithful (``_atan_exact``).
+    fast: the fast kernel on |x| <= 1 and pi/2 - k(1/x) beyond."""
+    check_variant(variant)
+    x = as_float32(x)
+    if variant == "exact":
+        return _atan_exact(x)
+    neg = signbit(x)
+    big = abs(x) > _ONE
+    t = where(big, _ONE / x, x)
+    off = where(neg, -_PIO2_HI, _PIO2_HI)
+    small = evaluate("atan", "fast", t, ftz="horner")
+    return where(big, off - small, small)
+
+
+def atan2(y, x, variant: str = "exact") -> ff.Float:
+    """atan2(y, x) in [-pi, pi], binary32, every y and x (C99 Annex F special values).
+
+    num = min(|x|,|y|), den = max(|x|,|y|); by the octant r = A, pi/2 - A, pi - A or pi/2 + A
+    with A = atan(num/den), and the sign of y last.  exact: faithful (``_atan2_exact``).
+    fast: t = num/den (0 for two zeros, 1 for two infinities), the fast atan kernel at t."""
+    check_variant(variant)
+    y, x = as_float32(y), as_float32(x)
+    ay, ax = abs(y), abs(x)
+    swap = ay > ax
+    num, den = where(swap, ax, ay), where(swap, ay, ax)
+    if variant == "exact":
+        return _atan2_exact(y, x, ay, ax, swap, num, den)
+    xneg = signbit(x)
+    minus = ff.flag_xor(swap, xneg)
+    # num == den: two zeros -> 0, two infinities -> 1 (and finite equal values: 1 anyway);
+    # any NaN makes num == den false and the quotient NaN.
+    t = where(num == den, where(bits_as_fixed(num) == 0, _ZERO, _ONE), num / den)
+    off_hi = where(swap, _PIO2_HI, where(xneg, _PI_HI, _ZERO))
+    k = evaluate("atan", "fast", t, ftz="horner")
+    r = off_hi + where(minus, -k, k)
+    return where(signbit(y), -r, r)
+
+
+_BIG = float(np.finfo(np.float32).max)
+FUNCTIONS = {"atan": atan, "atan2": atan2}
+DOMAINS = {"atan": (-_BIG, _BIG), "atan2": (-_BIG, _BIG)}
