@@ -42,7 +42,7 @@ exhaustive: $(STAMP)
 	$(VERIFY) ops --format "float<4,3>,float<5,2>,float<3,4>,float<2,3>" --exhaustive --modes all --ftz both --against int $(VERIFY_WHERE) --out $(VERIFY_OUT)/ops_tiny_all_pairs.json
 	$(VERIFY) fixed --format "fixed<8,0>,ufixed<8,0>,fixed<6,6>,fixed<5,-2>,ufixed<4,7>,fixed<3,1>" --exhaustive $(VERIFY_WHERE) --out $(VERIFY_OUT)/fixed_small_all_pairs.json
 	$(VERIFY) fixed --format "fixed<16,8>,ufixed<12,4>,fixed<16,-3>" --cases 200000 $(VERIFY_WHERE) --out $(VERIFY_OUT)/fixed_16bit.json
-	$(VERIFY) math --functions sin,cos,exp,log,log2 --variants exact --max-ulp 1 $(VERIFY_WHERE) --out $(VERIFY_OUT)/math_exact.json
+	$(VERIFY) math --variants exact --faithful $(VERIFY_WHERE) --out $(VERIFY_OUT)/math_exact.json
 	$(PY) -m pytest -m exhaustive tests
 
 # Every binary16 pair for + - * / in nearest-even against numpy float16 (4 x 2^32 cases:

@@ -43,10 +43,10 @@ NOTES = [
     "fit covers ([0, hi] for symmetric domains, mirrored by the odd/even form; log2/ln: "
     "quartic through 0 so the relative error stays finite at u = 1), "
     "coefficients rounded to nearest binary32.",
-    "ln and log2: mathlib evaluates these kernels in fixed point (mathlib/exponential.py, "
-    "_log_fixed) with these coefficients; the errors recorded here are those of the "
-    "binary32 evaluation the term search used, mathlib's own are in "
-    "`python -m reports precision`.",
+    "mathlib evaluates the exact kernels of sin, cos, tan, asin, atan_r, exp2, ln and log2 "
+    "(and exp2's fast one) in fixed point (mathlib/fixed_kernels.py, mathlib/exponential.py) "
+    "with these coefficients; the errors recorded here are those of the binary32 evaluation "
+    "the term search used, mathlib's own are in `python -m reports precision`.",
 ]
 
 

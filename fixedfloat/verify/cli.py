@@ -37,6 +37,8 @@ def _parser():
     p.add_argument("--interval", help="math: LO,HI instead of the reduced domain "
                                       "(--interval=-0.5,0.5 for a negative LO)")
     p.add_argument("--max-ulp", type=float, help="math: inputs above this ulp error are mismatches")
+    p.add_argument("--faithful", action="store_true",
+                   help="math: results that are not faithfully rounded are mismatches")
     p.add_argument("--seed", type=int)
     p.add_argument("--chunk-size", type=int)
     p.add_argument("--max-failures", type=int, help="failing cases kept per task (10)")
@@ -68,6 +70,8 @@ def spec_from_args(a) -> dict:
         spec["interval"] = [float(v) for v in a.interval.split(",")]
     if a.max_ulp is not None:
         spec["max_ulp"] = a.max_ulp
+    if a.faithful:
+        spec["faithful"] = True
     return spec
 
 

@@ -74,19 +74,19 @@ def errors(y: np.ndarray, f: np.ndarray) -> dict:
     """Per-input error arrays of binary32 results y against float64 references f."""
     from fitting.ulp import ulp_error
     y = np.asarray(y, dtype=F32)
-    with np.errstate(over="ignore", invalid="ignore"):
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         r = f.astype(F32)
-    ulp = np.abs(_ordinal(y) - _ordinal(r)).astype(np.float64)
-    ny, nr = np.isnan(y), np.isnan(r)
-    ulp[ny & nr] = 0.0
-    ulp[ny ^ nr] = np.inf
-    fin = np.isfinite(f) & np.isfinite(y) & (np.abs(f) <= BIG)
-    frac = np.zeros_like(f)
-    frac[fin] = ulp_error(y[fin], f[fin])
-    rel = np.zeros_like(f)
-    nz = fin & (np.abs(f) >= 2.0 ** -126)        # relative error of normal results only
-    rel[nz] = np.abs(y[nz].astype(np.float64) - f[nz]) / np.abs(f[nz])
-    return {"ulp": ulp, "ulp_f64": frac, "rel": rel, "faithful": faithful(y, f)}
+        ulp = np.abs(_ordinal(y) - _ordinal(r)).astype(np.float64)
+        ny, nr = np.isnan(y), np.isnan(r)
+        ulp[ny & nr] = 0.0
+        ulp[ny ^ nr] = np.inf
+        af = np.abs(f)
+        fin = np.isfinite(y) & (af <= BIG)        # (NaN f compares false)
+        yd = y.astype(np.float64)
+        frac = np.where(fin, ulp_error(yd, f), 0.0)               # elementwise: as on fin only
+        nz = fin & (af >= 2.0 ** -126)           # relative error of normal results only
+        rel = np.where(nz, np.abs(yd - f) / af, 0.0)
+    return {"ulp": ulp, "ulp_f64": frac, "rel": rel, "faithful": faithful(y, f, r)}
 
 
 def rel_bits(max_rel: float):
@@ -96,11 +96,12 @@ def rel_bits(max_rel: float):
     return -series.log2(max_rel) if math.isfinite(max_rel) else 0.0
 
 
-def faithful(y: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """Whether each binary32 y is a faithful rounding of the float64 f (NaN for NaN)."""
+def faithful(y: np.ndarray, f: np.ndarray, r: np.ndarray | None = None) -> np.ndarray:
+    """Whether each binary32 y is a faithful rounding of the float64 f (NaN for NaN);
+    ``r``: f rounded to binary32, if the caller has it."""
     y = np.asarray(y, dtype=F32)
     with np.errstate(over="ignore", invalid="ignore"):
-        r = f.astype(F32)
+        r = f.astype(F32) if r is None else r
         rd = np.where(r.astype(np.float64) > f, np.nextafter(r, F32(-np.inf)), r)
         ru = np.where(r.astype(np.float64) < f, np.nextafter(r, F32(np.inf)), r)
     ok = (y == rd) | (y == ru)

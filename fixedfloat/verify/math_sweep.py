@@ -7,7 +7,8 @@ A task's row: ``max_ulp`` / ``mean_ulp`` against the reference rounded to binary
 first input of the largest ulp error, in sweep order), ``not_faithful`` (results that are not
 one of the two binary32 neighbours of the reference), a ``histogram`` of the ulp errors and
 the ``worst`` inputs by ``ulp_f64``.  ``max_ulp`` given in the spec (``--max-ulp``) makes
-every input above it a mismatch.  The merge adds the per-chunk integer-valued ulp sums in
+every input above it a mismatch; ``faithful`` (``--faithful``) every result that is not
+faithfully rounded.  The merge adds the per-chunk integer-valued ulp sums in
 chunk order, so the rows equal ``reports.precision``'s for any chunk size.
 """
 from __future__ import annotations
@@ -40,6 +41,7 @@ def normalize(spec: dict) -> dict:
             raise ValueError(f"interval {iv!r}: expected lo <= hi")
         out["interval"] = [lo, hi]
     out["max_ulp"] = None if out.get("max_ulp") is None else float(out["max_ulp"])
+    out["faithful"] = bool(out.get("faithful", False))
     out["worst"] = int(out.get("worst", 8))
     return out
 
@@ -103,7 +105,10 @@ def run_chunk(spec, task, start, stop) -> dict:
     k = min(spec["worst"], x.size)
     order = np.lexsort((np.arange(x.size), -ulp, -e["ulp_f64"]))[:k]
     worst = [_entry(start + int(j), x[j], y[j], ulp[j], e["ulp_f64"][j]) for j in order]
-    over = np.flatnonzero(ulp > spec["max_ulp"]) if spec["max_ulp"] is not None else np.zeros(0, int)
+    bad = ulp > spec["max_ulp"] if spec["max_ulp"] is not None else np.zeros(x.size, bool)
+    if spec.get("faithful"):
+        bad |= ~e["faithful"]
+    over = np.flatnonzero(bad)
     failures = [_entry(start + int(j), x[j], y[j], ulp[j], e["ulp_f64"][j], f[j])
                 for j in over[:spec["max_failures"]]]
     return {"cases": int(x.size), "mismatches": int(over.size), "failures": failures,
@@ -144,4 +149,5 @@ def merge_task(spec, task, results) -> dict:
             "rel_bits": bits, "argmax": arg,
             "not_faithful": sum(r["not_faithful"] for r in results),
             "histogram": {lab: c for lab, c in zip(HIST_LABELS, hist) if c},
-            "worst": worst, "max_ulp_allowed": spec["max_ulp"]}
+            "worst": worst, "max_ulp_allowed": spec["max_ulp"],
+            "faithful_required": spec.get("faithful", False)}

@@ -24,7 +24,7 @@ Schema ``fixedfloat.verify/1`` (JSON object; keys sorted when written):
   kind's fields (``ops.merge_task``: op, format, mode, ftz, against, cycles, cycles_other,
   cycles_agree; ``fixed_ops.merge_task``: op, formats, to, mode, overflow, result_format;
   ``math_sweep.merge_task``: the precision report's row fields and not_faithful,
-  histogram, worst, max_ulp_allowed);
+  histogram, worst, max_ulp_allowed, faithful_required);
 * ``skipped``: ``{"task", "reason"}`` for what the plan left out (a mode without a
   reference, a seeded mode, a function without a reduced domain);
 * ``first_failures``: the first ``max_failures`` failures over all tasks, with ``task``.
