@@ -43,7 +43,8 @@ def _narrow(bits, e, m, mode):
     if ue < 1 - bias:
         return sign
     if ue > bias:
-        to_inf = mode in ("half_even", "half_away", "half_up") or (mode == "up" and s == 0) \
+        to_inf = mode in ("half_even", "half_away", "half_up", "stochastic") \
+            or (mode == "up" and s == 0) \
             or (mode == "down" and s == 1)
         return sign | ((top << m) if to_inf else ((top << m) - 1))
     return sign | ((ue + bias) << m) | fr
