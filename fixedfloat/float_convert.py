@@ -58,6 +58,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import rounding as R
+from . import float_carrier as _fc
 from . import float_fast as _ff
 from .float_microcode import fixed_convert as _mc
 from .engine import dispatch
@@ -143,7 +144,7 @@ def _int_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz)
     return np.where(nan, np.zeros((), dt), raw).astype(dt)
 
 
-def _int_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
+def _int_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz, random=None):
     if src.signed:
         r = raw.astype(I64)
         neg = r < 0
@@ -156,7 +157,7 @@ def _int_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
     sticky = (mag & ((U64(1) << sh) - U64(1))) != 0
     sig = (mag >> sh).astype(I64)
     E = sh.astype(I64) - src.exp
-    return _ff.round_pack(neg.astype(I64), sig, E, sticky, dst, mode, ftz)
+    return _ff.round_pack(neg.astype(I64), sig, E, sticky, dst, mode, ftz, random)
 
 
 def _int_ldexp(bits, n, fmt: FloatFormat, mode, ftz):
@@ -217,10 +218,30 @@ def _native_view(bits, fmt: FloatFormat):
     return np.asarray(bits).astype(fmt.bits_dtype, copy=False).view(_NATIVE[fmt])
 
 
+def _carrier_values(bits, fmt: FloatFormat):
+    """The exact values of encodings of any format as numpy floats: float32 for formats
+    inside binary32, else float64 (``float_carrier.decode``; binary32 and binary64 are
+    views).  Infinities and NaNs of formats with fewer exponent bits than their carrier
+    come out as finite numbers: ``_carrier_specials`` flags them."""
+    if fmt in _NATIVE:
+        return _native_view(bits, fmt)
+    C = _fc.compare_carrier(fmt)
+    return _fc.decode(np.asarray(bits), fmt, C)
+
+
+def _carrier_specials(bits, fmt: FloatFormat):
+    """Lanes that ``_carrier_values`` did not decode to infinities or NaNs but should have
+    (None when there are none)."""
+    if fmt.exp_bits == _fc.compare_carrier(fmt).fmt.exp_bits:
+        return None
+    sp = _fc.special_inputs(np.asarray(bits), fmt)
+    return sp if sp.any() else None
+
+
 def _flush_native(x, fmt: FloatFormat):
     """Subnormals -> signed zeros (numpy floats of ``fmt``)."""
-    tiny = x.dtype.type(2.0 ** (fmt.emin))
-    return np.where(np.abs(x) < tiny, np.copysign(x.dtype.type(0), x), x)
+    with np.errstate(invalid="ignore"):                        # (signaling NaNs)
+        return x * (np.abs(x) >= x.dtype.type(2.0 ** fmt.emin))   # x * 0 keeps x's sign
 
 
 _NATIVE_ROUND = {"zero": np.trunc, "down": np.floor, "up": np.ceil, "half_even": np.rint}
@@ -250,16 +271,28 @@ def _fix_lanes(out, bad, compute):
 
 
 def _native_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
-    x = _native_view(bits, src)
+    """``_int_to_fixed`` on numpy floats (comment above); any format: its carrier values
+    (``_carrier_values``), the infinities and NaNs of narrow formats by the int path."""
+    raw = _float_to_fixed(bits, src, out, mode, overflow, ftz)
+    sp = _carrier_specials(bits, src)
+    if sp is not None:
+        flat = np.asarray(bits).reshape(-1)
+        raw = _fix_lanes(raw, sp, lambda i: _int_to_fixed(flat[i], src, out, mode, overflow, ftz)
+                         .astype(raw.dtype))
+    return raw
+
+
+def _float_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
+    x = _carrier_values(bits, src)
     if ftz:
         x = _flush_native(x, src)
-    if src == FLOAT32 and 0 <= out.exp <= 127:  # 2**exp a float32: the product exact or inf
+    if x.dtype == np.float32 and 0 <= out.exp <= 127:  # 2**exp a float32: exact or inf
         v = x * np.float32(2.0 ** out.exp) if out.exp else x
     else:
         v = x.astype(np.float64, copy=False)
         if out.exp:
             v = v * (2.0 ** out.exp)
-        if src == FLOAT64 and out.exp < 0 and R.directed(mode):
+        if src.emin - src.man_bits + out.exp < -1074 and R.directed(mode):
             # an underflow to zero would lose the sign of the rounding; 0 and
             # +-1 are then the only results, and a directed mode picks one by
             # sign and exactness alone: use the unscaled value (|x| < 1)
@@ -367,18 +400,41 @@ def _native_frexp(bits, fmt: FloatFormat):
 
 def _fast_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
     # (the native paths redo some lanes on their own: not with per-lane random numbers)
-    if src in _NATIVE and abs(out.exp) <= _EXP_LIMIT and not R.needs_random(mode):
+    if abs(out.exp) <= _EXP_LIMIT and not R.needs_random(mode):
         with np.errstate(all="ignore"):
             return _native_to_fixed(bits, src, out, mode, overflow, ftz)
     return _int_to_fixed(bits, src, out, mode, overflow, ftz)
 
 
 def _fast_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
-    if dst in _NATIVE and abs(src.exp) <= _EXP_LIMIT and not R.needs_random(mode) and (
-            dst == FLOAT64 or mode == "half_even"):
+    if abs(src.exp) > _EXP_LIMIT:
+        return _int_from_fixed(raw, src, dst, mode, ftz)
+    if dst in _NATIVE and not R.needs_random(mode) and (dst == FLOAT64 or mode == "half_even"):
         with np.errstate(all="ignore"):
             return _native_from_fixed(raw, src, dst, mode, ftz)
-    return _int_from_fixed(raw, src, dst, mode, ftz)
+    return _carrier_from_fixed(raw, src, dst, mode, ftz)
+
+
+def _carrier_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
+    """The exact float64 value of each raw (|raw| < 2**53; scaled by 2**-exp, exact in
+    float64's normal range), rounded once to ``dst`` by ``float_carrier``; the lanes it
+    hands back and the wider raws by the int path (with their own random numbers)."""
+    with np.errstate(all="ignore"):
+        v = raw.astype(np.float64)
+        if src.exp:
+            v *= 2.0 ** -src.exp
+    big = None
+    if src.size > 53:
+        big = ~(np.abs(v) < 2.0 ** (53 - src.exp))
+        v = np.where(big, 0.0, v) if big.any() else v
+    rnd = R.random_for(mode, len(raw)) if R.needs_random(mode) else None
+    out, idx = _fc.from_values(v, dst, mode, ftz, rnd)
+    if big is not None and big.any():
+        idx = np.union1d(idx, np.flatnonzero(big))
+    if idx.size:
+        out[idx] = _int_from_fixed(raw[idx], src, dst, mode, ftz,
+                                   None if rnd is None else rnd[idx]).astype(out.dtype)
+    return out
 
 
 def _fast_ldexp(bits, n, fmt: FloatFormat, mode, ftz):

@@ -1,7 +1,7 @@
 """The fast floating-point engine: word-level numpy on encodings.
 
-Every function takes and returns 1-D ``uint64`` arrays of encodings of one
-``FloatFormat`` and computes the correctly rounded IEEE-754 result in the
+Every function takes 1-D unsigned integer arrays of encodings of one ``FloatFormat``,
+returns encodings (``fmt.bits_dtype`` on the carrier paths, else uint64) and computes the correctly rounded IEEE-754 result in the
 given rounding mode (``rounding.ROUNDING_MODES``), with the NaN rule of x86
 SSE: a NaN result is the first NaN operand with its quiet bit set; an
 invalid operation returns ``fmt.default_nan``.  ``ftz=True`` reads subnormal
@@ -20,13 +20,13 @@ Which path computes what (``path_for``):
   comparisons, floor/ceil/trunc/rint, min/max (fmin/fmax plus the -0 < +0 and
   two-NaN rules) and binary32 <-> binary64 conversion; tests check each
   shortcut against the integer code here.)
-* ``"f64"`` -- ``p <= 25`` and ``exp_bits <= 9``: the operation in float64,
-  then one rounding to the format.  Exact for ``half_even`` because float64
-  has ``53 >= 2p + 2`` bits, the condition under which double rounding of
-  + - * / sqrt is innocuous (Figueroa 1995), and every value and result of
-  such a format is a normal float64 (no overflow or underflow in float64).
-  For ``*`` it is exact in *every* mode: a product of two ``p <= 26``-bit
-  significands is exact in float64, so the final rounding is the only one.
+* a *carrier* plan (``float_carrier.plan``: ``"f32"``, ``"f32/ro"``,
+  ``"f32/adjust"``, ``"f64"``, ``"f64/ro"``, ``"f64/adjust"``) -- the operation in numpy
+  float32 or float64, then one correct rounding to the format, exact by the conditions
+  ``float_carrier`` states (innocuous double rounding, exact products and sums,
+  round-to-odd or the neighbour chosen from an exact residual); the lanes it hands back
+  (special operands, results that are not normal numbers of the format) are recomputed by
+  the integer path below.
 * ``"int"`` -- everything else: exact integer arithmetic on
   (sign, integer significand, exponent) with a sticky bit, rounded once by
   ``round_pack``.  int64 lanes when ``p <= 26`` (all intermediates < 2**58),
@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import float_carrier as C
 from . import rounding as R
 from .float_format import FLOAT32, FLOAT64, FloatFormat
 
@@ -100,14 +101,16 @@ def decode(bits: np.ndarray, fmt: FloatFormat, dt=None):
     return sign, _asdt(sig, dt), E.astype(I64), nan, inf
 
 
-def round_pack(sign, sig, E, sticky, fmt: FloatFormat, mode: str, ftz: bool = False) -> np.ndarray:
+def round_pack(sign, sig, E, sticky, fmt: FloatFormat, mode: str, ftz: bool = False,
+               random=None) -> np.ndarray:
     """Encode ``(-1)**sign * (sig + s) * 2**E`` rounded in ``mode``, where
     ``sig >= 0`` is an integer and ``s`` is 0 if not ``sticky`` else some
     value in (0, 1).  Handles subnormals, overflow (inf or the largest
     finite, by mode) and exact zeros (signed ``sign``).  The increment and the
     overflow choice are ``rounding.increment`` / ``overflow_to_inf`` (magnitude
     form).  For "stochastic" the caller keeps at least six dropped bits above
-    a sticky (``rounding.residual7``)."""
+    a sticky (``rounding.residual7``); ``random``: the lanes' numbers (default: the
+    bound mode's, for lanes 0, 1, ...)."""
     dt = object if sig.dtype == object else I64
     m, p = fmt.man_bits, fmt.precision
     sign = np.asarray(sign, I64)
@@ -130,7 +133,8 @@ def round_pack(sign, sig, E, sticky, fmt: FloatFormat, mode: str, ftz: bool = Fa
     neg = sign == 1
     # (stochastic: where all of sig is dropped, the residual at its true place, to 7 bits)
     inc = R.increment(mode, neg, (qv & 1) == 1, rnd, below | sticky,
-                      residual=lambda: R.residual7(rem, np.clip(shift, 0, L + 7), sticky))
+                      residual=lambda: R.residual7(rem, np.clip(shift, 0, L + 7), sticky),
+                      random=random)
     qv = qv + inc.astype(I64)
     carry = qv >= (1 << p)
     qv = np.where(carry, qv >> 1, qv)
@@ -173,9 +177,30 @@ def path_for(op: str, fmt: FloatFormat, mode: str, ftz: bool = False) -> str:
         return "native32"
     if mode == "half_even" and fmt == FLOAT64 and not ftz:
         return "native64"
-    if fmt.precision <= 25 and fmt.exp_bits <= 9 and (mode == "half_even" or op == "mul"):
-        return "f64"
-    return "int"
+    plan = C.plan(op, fmt, mode)
+    return "int" if plan is None else plan.name
+
+
+def _carrier_plan(path: str, op: str, fmt: FloatFormat, mode: str):
+    """The carrier plan named ``path`` (ValueError if it is not the plan of op/fmt/mode)."""
+    plan = C.plan(op, fmt, mode)
+    if plan is None or plan.name != path:
+        raise ValueError(f"path {path!r} is not the carrier plan of {op} on {fmt.name} in "
+                         f"{mode} ({'int' if plan is None else plan.name!r})")
+    return plan
+
+
+def _random_of(mode, n: int):
+    """The "stochastic" lanes' numbers (None for the other modes)."""
+    return R.random_for(mode, n) if R.needs_random(mode) else None
+
+
+def _redo(out, idx, exact, *arrays, random=None):
+    """``out`` with lanes ``idx`` recomputed by ``exact(*arrays_at_idx, random=...)``."""
+    if idx.size:
+        r = exact(*(x[idx] for x in arrays), random=None if random is None else random[idx])
+        out[idx] = r.astype(out.dtype, copy=False)
+    return out
 
 
 def to_float64(bits: np.ndarray, fmt: FloatFormat) -> np.ndarray:
@@ -196,8 +221,15 @@ def from_float64(x: np.ndarray, fmt: FloatFormat, mode: str, ftz: bool = False) 
     bits = x.view(U64)
     if fmt == FLOAT64 and not ftz:
         return _quiet_if_nan(bits.copy(), FLOAT64)
+    rnd = _random_of(mode, len(x))
+    out, idx = C.from_values(x, fmt, mode, ftz, rnd)
+    return _redo(out, idx, lambda b, random: _exact_from_float64(b, fmt, mode, ftz, random),
+                 bits, random=rnd)
+
+
+def _exact_from_float64(bits, fmt, mode, ftz, random=None):
     sign, sig, E, nan, inf = decode(bits, FLOAT64, I64)
-    out = round_pack(sign, sig, E, np.zeros(len(x), bool), fmt, mode, ftz)
+    out = round_pack(sign, sig, E, np.zeros(len(bits), bool), fmt, mode, ftz, random)
     return _special_convert(out, bits, FLOAT64, fmt, sign, nan, inf)
 
 
@@ -220,11 +252,19 @@ def convert(bits: np.ndarray, src: FloatFormat, dst: FloatFormat, mode: str,
             ftz: bool = False) -> np.ndarray:
     """Round encodings of ``src`` to ``dst`` in ``mode`` (NaN: sign and top
     payload bits kept, quieted)."""
+    rnd = _random_of(mode, len(bits))
+    out, idx = C.convert(bits, src, dst, mode, ftz, rnd)
+    return _redo(out, idx, lambda b, random: _exact_convert(b, src, dst, mode, ftz, random),
+                 bits, random=rnd)
+
+
+def _exact_convert(bits, src, dst, mode, ftz=False, random=None):
+    bits = bits.astype(U64)
     if ftz:
         bits = flush(bits, src)
     dt = object if max(src.precision, dst.precision) > 26 else I64
     sign, sig, E, nan, inf = decode(bits, src, dt)
-    out = round_pack(sign, sig, E, np.zeros(len(bits), bool), dst, mode, ftz)
+    out = round_pack(sign, sig, E, np.zeros(len(bits), bool), dst, mode, ftz, random)
     out = _special_convert(out, bits, src, dst, sign, nan, inf)
     return flush(out, dst) if ftz else out
 
@@ -247,27 +287,35 @@ def div(a, b, fmt, mode, ftz=False, path=None):
 
 
 def sqrt(a, fmt, mode, ftz=False, path=None):
-    a = a.astype(U64)
-    if ftz:
-        a = flush(a, fmt)
     path = path or path_for("sqrt", fmt, mode, ftz)
     if path in ("native32", "native64"):
+        a = a.astype(U64)
+        if ftz:
+            a = flush(a, fmt)
         ft = np.float32 if path == "native32" else np.float64
         src = a.astype(np.uint32).view(ft) if ft is np.float32 else a.view(ft)
         with np.errstate(all="ignore"):
             out = np.sqrt(src).view(np.uint32 if ft is np.float32 else U64).astype(U64)
-    else:
-        sign, sig, E, nan, inf = decode(a, fmt)
-        zero = sig == 0
-        invalid = (sign == 1) & ~zero & ~nan
-        if path == "f64":
-            with np.errstate(all="ignore"):
-                r = np.sqrt(np.abs(to_float64(a, fmt)))
-            res = from_float64(r, fmt, mode, ftz)
-        else:
-            res = _int_sqrt(sig, E, fmt, mode, ftz)
-        res = np.where(zero | inf, a, res)
-        out = _nan_rule(a, None, nan, None, invalid, res, fmt)
+        return flush(out, fmt) if ftz else out
+    if path == "int":
+        return _exact_sqrt(a, fmt, mode, ftz)
+    plan = _carrier_plan(path, "sqrt", fmt, mode)
+    rnd = _random_of(mode, len(a))
+    out, idx = C.sqrt(a, fmt, mode, ftz, plan, rnd)
+    return _redo(out, idx, lambda x, random: _exact_sqrt(x, fmt, mode, ftz, random), a,
+                 random=rnd)
+
+
+def _exact_sqrt(a, fmt, mode, ftz=False, random=None):
+    a = a.astype(U64)
+    if ftz:
+        a = flush(a, fmt)
+    sign, sig, E, nan, inf = decode(a, fmt)
+    zero = sig == 0
+    invalid = (sign == 1) & ~zero & ~nan
+    res = _int_sqrt(sig, E, fmt, mode, ftz, random)
+    res = np.where(zero | inf, a, res)
+    out = _nan_rule(a, None, nan, None, invalid, res, fmt)
     return flush(out, fmt) if ftz else out
 
 
@@ -275,11 +323,21 @@ _NP_OPS = {"add": np.add, "sub": np.subtract, "mul": np.multiply, "div": np.divi
 
 
 def _binary(op, a, b, fmt, mode, ftz, path):
+    path = path or path_for(op, fmt, mode, ftz)
+    if path not in ("native32", "native64", "int"):
+        plan = _carrier_plan(path, op, fmt, mode)
+        rnd = _random_of(mode, len(a))
+        out, idx = C.binary(op, a, b, fmt, mode, ftz, plan, rnd)
+        return _redo(out, idx, lambda x, y, random: _binary_int(op, x, y, fmt, mode, ftz, "int", random),
+                     a, b, random=rnd)
+    return _binary_int(op, a, b, fmt, mode, ftz, path)
+
+
+def _binary_int(op, a, b, fmt, mode, ftz, path, random=None):
     a = a.astype(U64)
     b = b.astype(U64)
     if ftz:
         a, b = flush(a, fmt), flush(b, fmt)
-    path = path or path_for(op, fmt, mode, ftz)
     if path in ("native32", "native64"):
         if path == "native32":
             x, y, back = a.astype(np.uint32).view(np.float32), b.astype(np.uint32).view(np.float32), np.uint32
@@ -293,18 +351,8 @@ def _binary(op, a, b, fmt, mode, ftz, path):
     if op == "sub":
         sb = 1 - sb
     za, zb = ma == 0, mb == 0
-    if path == "f64":
-        xa = to_float64(a, fmt)
-        xb = np.where(sb == 1, -1.0, 1.0) * np.abs(to_float64(b, fmt))
-        with np.errstate(all="ignore"):
-            r = _NP_OPS["add" if op == "sub" else op](xa, xb)
-        res = from_float64(np.where(np.isnan(r), 0.0, r), fmt, mode, ftz)
-        if op in ("add", "sub"):   # exact zero sums: +0, or -0 rounding down
-            zs = (r == 0) & ~(za & zb & (sa == sb))
-            res = np.where(zs, U64(fmt.sign_bit) if R.zero_sum_negative(mode) else U64(0), res)
-    else:
-        res = {"add": _int_add, "sub": _int_add, "mul": _int_mul, "div": _int_div}[op](
-            sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz)
+    res = {"add": _int_add, "sub": _int_add, "mul": _int_mul, "div": _int_div}[op](
+        sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz, random)
     sx = (sa ^ sb).astype(U64) << U64(fmt.width - 1)
     if op in ("add", "sub"):
         invalid = inf_a & inf_b & (sa != sb)
@@ -320,7 +368,7 @@ def _binary(op, a, b, fmt, mode, ftz, path):
     return flush(out, fmt) if ftz else out
 
 
-def _int_add(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False):
+def _int_add(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False, random=None):
     p = fmt.precision
     swap = Eb > Ea
     sA, mA, EA = np.where(swap, sb, sa), np.where(swap, mb, ma), np.where(swap, Eb, Ea)
@@ -340,11 +388,11 @@ def _int_add(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False):
     sign = np.where(same, sA, np.where(neg, 1 - sA, sA))
     exact_zero = (S == 0) & ~sticky
     sign = np.where(exact_zero, np.where(same, sA, 1 if R.zero_sum_negative(mode) else 0), sign)
-    return round_pack(sign, S, EA - Dc, sticky, fmt, mode, ftz)
+    return round_pack(sign, S, EA - Dc, sticky, fmt, mode, ftz, random)
 
 
-def _int_mul(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False):
-    return round_pack(sa ^ sb, ma * mb, Ea + Eb, np.zeros(len(sa), bool), fmt, mode, ftz)
+def _int_mul(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False, random=None):
+    return round_pack(sa ^ sb, ma * mb, Ea + Eb, np.zeros(len(sa), bool), fmt, mode, ftz, random)
 
 
 def _normalise(m, E, p):
@@ -353,7 +401,7 @@ def _normalise(m, E, p):
     return _shl(m, k), E - k
 
 
-def _int_div(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False):
+def _int_div(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False, random=None):
     p = fmt.precision
     g = 1 + R.exact_bits(mode)          # quotient bits kept below p (p + g or p + g + 1 in all)
     ma, Ea = _normalise(ma, Ea, p)
@@ -364,7 +412,7 @@ def _int_div(sa, ma, Ea, sb, mb, Eb, fmt, mode, ftz=False):
     num = _shl(ma, np.full(len(ma), p + g, I64))
     q = num // mbs
     r = num - q * mbs
-    return round_pack(sa ^ sb, q, Ea - Eb - (p + g), r != 0, fmt, mode, ftz)
+    return round_pack(sa ^ sb, q, Ea - Eb - (p + g), r != 0, fmt, mode, ftz, random)
 
 
 def _isqrt(n):
@@ -378,7 +426,7 @@ def _isqrt(n):
     return r
 
 
-def _int_sqrt(m, E, fmt, mode, ftz=False):
+def _int_sqrt(m, E, fmt, mode, ftz=False, random=None):
     p = fmt.precision
     m, E = _normalise(m, E, p)
     odd = (E & 1) == 1
@@ -389,4 +437,5 @@ def _int_sqrt(m, E, fmt, mode, ftz=False):
         m = m.astype(object)
     n = _shl(m, np.full(len(m), 2 * k, I64))
     r = _isqrt(n)
-    return round_pack(np.zeros(len(m), I64), r, (E - 2 * k) // 2, (r * r) != n, fmt, mode, ftz)
+    return round_pack(np.zeros(len(m), I64), r, (E - 2 * k) // 2, (r * r) != n, fmt, mode, ftz,
+                      random)

@@ -50,6 +50,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
+from . import float_carrier as _carrier
 from . import float_fast as _fast
 from . import float_microcode as _mc
 from .engine import dispatch
@@ -167,7 +168,7 @@ class Float(HostArray):
             # the CPU's cvtss2sd (exact) / cvtsd2ss (nearest-even); NaNs quieted
             fast = lambda x: x.view(_NATIVE[src]).astype(_NATIVE[fmt]).view(fmt.bits_dtype)
         else:
-            fast = lambda x: _fast.convert(flat(x), src, fmt, mode, ftz)
+            fast = lambda x: _fast.convert(x.reshape(-1), src, fmt, mode, ftz)
         with np.errstate(all="ignore"):
             out = dispatch("float.convert", (src, fmt, mode, ftz),
                            lambda x: _mc.convert(flat(x), src, fmt, mode, ftz), fast,
@@ -228,8 +229,8 @@ class Float(HostArray):
         ft = None if ftz else _NATIVE.get(fmt)
         if ft is not None:       # IEEE comparisons of the CPU (NaN unordered, -0 == +0)
             fa = lambda p, q: _NP_CMP[op](p.view(ft), q.view(ft))
-        else:
-            fa = lambda p, q: _fast_compare(*_flat_bits(p, q), fmt, op, ftz)
+        else:                    # the same, exactly, on carrier values (float_carrier)
+            fa = lambda p, q: _carrier.compare(*_flat(p, q), fmt, op, ftz)
         out = dispatch("float.cmp", (fmt, op, ftz),
                        lambda p, q: _mc.compare(*_flat_bits(p, q), fmt, op, ftz),
                        fa, (a.bits, b.bits), _DUMMY2)
@@ -310,7 +311,7 @@ def _binary(op, a: Float, b: Float) -> Float:
         fa = _ftz_mul32
     else:
         def fa(p, q):
-            x, y = _flat_bits(p, q)
+            x, y = _flat(p, q)
             return _FAST_BIN[op](x, y, fmt, mode, ftz)
 
     out = dispatch(_LABEL[op], (fmt, mode, ftz), mc, fa, (pa, pb), _DUMMY2)
@@ -363,6 +364,14 @@ def _flat_bits(*arrays):
     return tuple(x.reshape(-1).astype(U64) for x in np.broadcast_arrays(*arrays))
 
 
+def _flat(*arrays):
+    """``_flat_bits`` keeping the storage dtype (the fast engine takes any unsigned
+    encodings; no uint64 copies)."""
+    if len(arrays) == 2 and arrays[0].shape == arrays[1].shape:
+        return arrays[0].reshape(-1), arrays[1].reshape(-1)
+    return tuple(x.reshape(-1) for x in np.broadcast_arrays(*arrays))
+
+
 def _unary(op, a: Float, mode=None) -> Float:
     fmt, ftz = a.fmt, ftz_enabled()
     mode = op_rounding(mode) if op in ("sqrt", "rint") else None
@@ -387,7 +396,7 @@ def _unary(op, a: Float, mode=None) -> Float:
     else:
         fl = {"sqrt": lambda p: _fast.sqrt(p, fmt, mode, ftz),
               "rint": lambda p: _fast_rint(p, fmt, mode, ftz)}[op]
-        fa = lambda p: fl(p.reshape(-1).astype(U64))
+        fa = lambda p: fl(p.reshape(-1))
     key = (fmt, mode, ftz) if op in ("sqrt", "rint") else (fmt,)
     out = dispatch("float." + op, key, lambda p: mc(p.reshape(-1).astype(U64)), fa,
                    (a.bits,), _dummy(1))

@@ -1,0 +1,604 @@
+"""Carrier paths of the fast float engine: an operation of any format done in numpy float32
+or float64 (the *carrier*: the CPU's IEEE arithmetic, the same bits on every CPU), then
+rounded once to the format, bit-exactly, in every rounding mode.
+
+``decode`` gives the exact carrier values of encodings (every format of at most 11
+exponent and 52 fraction bits is a subset of float64; of at most 8 and 23 of float32);
+``encode`` rounds carrier values to the format with integer operations on the carrier's bits
+(a fixed shift of ``k`` = the carrier's fraction bits minus the format's) and reports the
+lanes it cannot do: results that are not normal finite numbers of the format (zeros,
+subnormals, overflow, infinities, NaNs) and values below 2**emin where the carrier holds
+them as its own subnormals.  The caller (``float_fast``) recomputes those lanes -- and the
+lanes whose operands are infinities or NaNs -- with its exact integer path.  Why one
+rounding of a carrier value is the correctly rounded result (``plan`` picks the case):
+
+* **The carrier value is exact**: a product of two p-bit significands when the carrier
+  has ``pc >= 2p`` bits; a sum when every sum of the format is (``2 bias + 1 + m <= pc``:
+  all values are multiples of the smallest subnormal below 2**(emax+1)); a conversion.
+* **Round to nearest in the carrier is innocuous** (the two roundings give the one;
+  Figueroa 1995): + - and / for ``pc >= 2p + 1``, sqrt for ``pc >= 2p + 2``, in every
+  nearest mode (the first rounding never lands on a midpoint of the format unless the exact
+  value is one).  For the directed modes (and "odd") the same holds for / and sqrt when
+  ``pc >= 2p``: an inexact quotient or root of p-bit numbers is at least 2**(e-2p+1) (/, e
+  its exponent) or 2**(e-2p) (sqrt) from every p-bit number, farther than the carrier's
+  rounding error 2**(e-pc), so the carrier value lies strictly between the same two
+  neighbours.  "stochastic" reads six bits below the last place: the same argument on the
+  (p+6)-bit grid needs ``pc >= 2p + 6`` (/) and ``pc >= 2p + 13`` (sqrt).
+* **Otherwise an exact residual** makes the carrier's nearest result its round-to-odd
+  (``_adjust``), and rounding to odd at pc >= p + 2 bits (p + 7 for "stochastic") then
+  rounding once is rounding once (Boldo & Melquiond 2008).  Residuals are error-free
+  transformations: TwoSum (Knuth) for + -, Dekker's product (Veltkamp splitting) for *
+  and for the remainders x - q*y of / and x - s*s of sqrt (exact when no split overflows and
+  no partial product underflows; lanes where that could fail are handed back).
+* **p = pc** (binary32 in float32, binary64 in float64; plan "adjust"): the residual's sign
+  (and, for + and *, whether it is exactly half an ulp) moves the carrier's nearest result to
+  the neighbour the mode wants.
+
+A result in the format's normal range is normal in the carrier (a carrier with as many
+exponent bits has the same normal range), so the carrier rounds it with its full
+precision.  tests/float/test_carrier.py checks every plan against the exact references.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from . import rounding as R
+from .float_format import FLOAT32, FLOAT64, FloatFormat
+
+#: Lanes per pass (float32 / float64 carrier): the temporaries of one chunk stay in cache.
+CHUNK = {"f32": 1 << 16, "f64": 1 << 15}
+
+
+@dataclass(frozen=True)
+class Carrier:
+    """A numpy float type used as the carrier, with its integer views and constants."""
+
+    name: str
+    ftype: type
+    utype: type
+    itype: type
+    fmt: FloatFormat
+    split: float            # Veltkamp's constant 2**ceil(pc/2) + 1
+
+    @property
+    def width(self) -> int:
+        return self.fmt.width
+
+    @property
+    def precision(self) -> int:
+        return self.fmt.precision
+
+    @property
+    def eft_floor(self) -> float:
+        """Products and sums at least this large have representable errors (and their ulp is
+        a normal number)."""
+        return 2.0 ** (self.fmt.emin + self.precision)
+
+
+F32 = Carrier("f32", np.float32, np.uint32, np.int32, FLOAT32, 4097.0)
+F64 = Carrier("f64", np.float64, np.uint64, np.int64, FLOAT64, 134217729.0)
+CARRIERS = {"f32": F32, "f64": F64}
+
+
+@dataclass(frozen=True)
+class Plan:
+    """How the fast engine computes one (op, format, mode): in ``carrier``; ``residual``:
+    "ro" (an exact residual makes the carrier value round-to-odd), "adjust" (the format has
+    the carrier's precision: the residual decides the neighbour) or None."""
+
+    carrier: Carrier
+    residual: str | None = None
+
+    @property
+    def name(self) -> str:
+        return self.carrier.name + ("" if self.residual is None else "/" + self.residual)
+
+
+def _group(mode: str) -> str:
+    if R.needs_random(mode):
+        return "random"
+    return "directed" if R.directed(mode) else "nearest"
+
+
+#: pc - 2p needed for "round to nearest in the carrier, then once to the format" to be the
+#: correctly rounded result (module docstring); None: never (a residual is needed).
+_MARGIN = {
+    "add": {"nearest": 1, "directed": None, "random": None},
+    "mul": {"nearest": 0, "directed": 0, "random": 0},
+    "div": {"nearest": 1, "directed": 0, "random": 6},
+    "sqrt": {"nearest": 2, "directed": 0, "random": 13},
+}
+#: dropped bits a round-to-odd carrier value needs (round bit + sticky; RO7's six + sticky)
+_RO_DROP = {"nearest": 2, "directed": 1, "random": 7}
+
+
+def _fits(fmt: FloatFormat, C: Carrier) -> bool:
+    return fmt.exp_bits <= C.fmt.exp_bits and fmt.man_bits <= C.fmt.man_bits
+
+
+def _sums_exact(fmt: FloatFormat, C: Carrier) -> bool:
+    """Every sum of two values of ``fmt`` is a carrier number."""
+    return 2 * fmt.bias + 1 + fmt.man_bits <= C.precision
+
+
+def _safe(op: str, fmt: FloatFormat, C: Carrier, mode: str) -> bool:
+    if op == "add" and _sums_exact(fmt, C):
+        return True
+    margin = _MARGIN[op][_group(mode)]
+    return margin is not None and C.precision - 2 * fmt.precision >= margin
+
+
+@lru_cache(maxsize=None)
+def plan(op: str, fmt: FloatFormat, mode: str) -> Plan | None:
+    """The carrier plan for ``op`` (+ - * / sqrt) of ``fmt`` in ``mode``, or None (the
+    integer path; also for any other op)."""
+    op = "add" if op == "sub" else op
+    if op not in _MARGIN:
+        return None
+    group = _group(mode)
+    for C in (F32, F64):                          # no residual at all
+        if _fits(fmt, C) and _safe(op, fmt, C, mode):
+            return Plan(C)
+    for C in (F32, F64):                          # a residual (float32: TwoSum only)
+        if not _fits(fmt, C) or (C is F32 and op != "add"):
+            continue
+        k = C.fmt.man_bits - fmt.man_bits
+        if k == 0 and group != "random":
+            return Plan(C, "adjust")
+        if k >= _RO_DROP[group]:
+            return Plan(C, "ro")
+    return None
+
+
+# == decode =====================================================================================
+@lru_cache(maxsize=None)
+def _decoder(fmt: FloatFormat, C: Carrier):
+    """bits -> a new array of their exact carrier values (see ``decode``)."""
+    ut, it, ft = C.utype, C.itype, C.ftype
+    if fmt == C.fmt:
+        return lambda bits: bits.astype(ut).view(ft)
+    if C is F64 and fmt == FLOAT32:
+        return lambda bits: bits.view(np.float32).astype(np.float64) \
+            if bits.dtype == np.uint32 else bits.astype(np.uint32).view(np.float32).astype(np.float64)
+    shift = ut(C.width - fmt.width)
+    d = C.fmt.exp_bits - fmt.exp_bits
+
+    def widen(bits):
+        if bits.dtype == ut:
+            return np.left_shift(bits, shift) if shift else bits.copy()
+        u = bits.astype(ut)
+        if shift:
+            u <<= shift
+        return u
+
+    if d == 0:
+        return lambda bits: widen(bits).view(ft)
+    # the sign at the top, the exponent field d places below the carrier's: an arithmetic
+    # shift puts the field in the carrier's place (copies of the sign above it, cleared),
+    # which reads as the value times 2**(bias - carrier bias); scaling back is exact
+    sd = it(d)
+    keep = ut(~(((1 << d) - 1) << (C.width - 1 - d)) & ((1 << C.width) - 1))
+    scale = ft(2.0 ** (C.fmt.bias - fmt.bias))
+
+    def dec(bits):
+        u = widen(bits)
+        v = u.view(it)
+        v >>= sd
+        u &= keep
+        x = u.view(ft)
+        x *= scale
+        return x
+    return dec
+
+
+def decode(bits: np.ndarray, fmt: FloatFormat, C: Carrier) -> np.ndarray:
+    """The exact carrier values of encodings of ``fmt`` (a new array).  Infinities and NaNs
+    decode to infinities and NaNs when the carrier has as many exponent bits as ``fmt``,
+    else to finite values beyond every finite one (``special_inputs`` flags them)."""
+    return _decoder(fmt, C)(bits)
+
+
+def special_inputs(bits: np.ndarray, fmt: FloatFormat) -> np.ndarray:
+    """Lanes whose encoding is an infinity or a NaN."""
+    inf = bits.dtype.type(fmt.inf_bits)
+    return (bits & inf) == inf
+
+
+def flush_values(x: np.ndarray, fmt: FloatFormat) -> None:
+    """Flush-to-zero of carrier values in place: magnitudes below 2**emin become zeros of
+    their sign (infinities and NaNs stay)."""
+    np.multiply(x, np.abs(x) >= x.dtype.type(2.0 ** fmt.emin), out=x)
+
+
+# == encode =====================================================================================
+def _residual7(rem, k: int, ut):
+    """RO7 (``rounding.residual7``) of the ``k`` dropped bits ``rem``: 0..127."""
+    if k <= 6:
+        return rem << ut(7 - k)                 # exact values only (no sticky below)
+    j = rem >> ut(k - 6)
+    j <<= ut(1)
+    rem &= ut((1 << (k - 6)) - 1)
+    j |= rem != 0
+    return j
+
+
+def _rounder(k: int, mode: str, C: Carrier):
+    """U (carrier bits; overwritten), random -> U >> k rounded in ``mode`` (magnitude form:
+    ``rounding.increment`` on the dropped bits) -- a new array or U itself."""
+    ut = C.utype
+    sk, top = ut(k), ut(C.width - 1)
+    if k == 0 or not R.may_increment(mode):
+        return lambda U, rnd: np.right_shift(U, sk, out=U) if k else U
+    low = ut((1 << k) - 1)
+    if R.needs_random(mode):
+        def stochastic(U, rnd):
+            inc = np.less(rnd, _residual7(U & low, k, ut))
+            U >>= sk
+            U += inc
+            return U
+        return stochastic
+    if mode == "odd":
+        def odd(U, rnd):
+            t = U & low
+            t += low
+            t >>= sk                             # 1 where anything is dropped
+            U >>= sk
+            U |= t
+            return U
+        return odd
+    half = ut(1 << (k - 1))
+    if mode == "half_away":
+        def half_away(U, rnd):
+            U += half
+            U >>= sk
+            return U
+        return half_away
+    if mode == "half_even":
+        hm1, one = ut((1 << (k - 1)) - 1), ut(1)
+
+        def half_even(U, rnd):
+            t = U >> sk
+            t &= one
+            t += hm1
+            U += t
+            U >>= sk
+            return U
+        return half_even
+    if mode == "half_up":
+        def half_up(U, rnd):
+            s = U >> top                         # ties toward +inf: half - 1 if negative
+            U += half
+            U -= s
+            U >>= sk
+            return U
+        return half_up
+    one = ut(1)
+
+    def directed(U, rnd):                        # up / down: 2**k - 1 added by sign
+        s = U >> top
+        if mode == "up":
+            s -= one                             # all ones where positive
+        else:
+            np.negative(s, out=s)                # all ones where negative
+        s &= low
+        U += s
+        U >>= sk
+        return U
+    return directed
+
+
+@lru_cache(maxsize=None)
+def _encoder(fmt: FloatFormat, C: Carrier, mode: str, tiny_check: bool):
+    """(U, out, rnd) -> bad: ``encode`` writing the encodings into ``out``."""
+    ut = C.utype
+    k, m, W = C.fmt.man_bits - fmt.man_bits, fmt.man_bits, fmt.width
+    sign_at = C.width - 1 - k
+    rnd_fn = _rounder(k, mode, C)
+    mag_mask = ut((1 << sign_at) - 1)
+    rebias = ut((C.fmt.bias - fmt.bias) << m)
+    lo, span = ut(1 << m), ut((fmt.exp_mask - 1) << m)
+    tiny_bits = ut(int(np.array(2.0 ** fmt.emin, C.ftype).view(ut)))
+    abs_mask = ut((1 << (C.width - 1)) - 1)
+    s_sign, s_back = ut(sign_at), ut(W - 1)
+    in_place = rebias == 0 and sign_at == W - 1 and fmt.bits_dtype == ut
+
+    def enc(U, out, rnd):
+        tiny = np.bitwise_and(U, abs_mask) < tiny_bits if tiny_check else None
+        q = rnd_fn(U, rnd)
+        mag = q & mag_mask
+        if rebias:
+            mag -= rebias
+        bad = np.subtract(mag, lo) >= span
+        if tiny is not None:
+            bad |= tiny
+        if in_place:
+            out[...] = q
+        else:
+            q >>= s_sign
+            q <<= s_back
+            np.bitwise_or(q, mag, out=out, casting="unsafe")
+        return bad
+    return enc
+
+
+def _tiny_check(fmt: FloatFormat, C: Carrier, mode: str, ftz: bool) -> bool:
+    """Whether ``encode`` must hand back values below 2**emin: a carrier with the format's
+    exponent range holds them as its own subnormals, rounded on a coarser grid; and
+    stochastic rounding on the subnormal grid differs from the normal one."""
+    return fmt.exp_bits == C.fmt.exp_bits or (R.needs_random(mode) and not ftz)
+
+
+def encode(U: np.ndarray, fmt: FloatFormat, C: Carrier, mode: str, random=None,
+           tiny_check: bool = False):
+    """Carrier bits ``U`` (of an exact, round-to-odd or innocuously rounded value: module
+    docstring; overwritten) rounded to ``fmt`` in ``mode``.  Returns (encodings in
+    ``fmt.bits_dtype``, lanes not done: the result is not a normal finite number of
+    ``fmt``).  ``random``: the lanes' numbers for "stochastic"; ``tiny_check``: also hand
+    back values below 2**emin before rounding."""
+    out = np.empty(len(U), fmt.bits_dtype)
+    bad = _encoder(fmt, C, mode, tiny_check)(U, out, random)
+    return out, bad
+
+
+# == residuals ==================================================================================
+def _two_sum_error(x, y, s):
+    """Knuth's TwoSum: the exact x + y - s (s = x + y rounded to nearest)."""
+    bb = s - x
+    t = s - bb
+    np.subtract(x, t, out=t)
+    np.subtract(y, bb, out=bb)
+    t += bb
+    return t
+
+
+def _split(a, C: Carrier):
+    c = a * C.ftype(C.split)
+    hi = c - a
+    np.subtract(c, hi, out=hi)
+    return hi, a - hi
+
+
+def _two_product_error(a, b, p, C: Carrier):
+    """Dekker's product: the exact a * b - p (p = a * b rounded to nearest); exact when no
+    split overflows (else not finite) and the product is at least ``C.eft_floor``."""
+    ah, al = _split(a, C)
+    bh, bl = _split(b, C) if b is not a else (ah, al)
+    e = ah * bh
+    e -= p
+    t = ah * bl
+    e += t
+    np.multiply(al, bh, out=t)
+    e += t
+    np.multiply(al, bl, out=t)
+    e += t
+    return e
+
+
+def _adjust(U, inexact, negative, tie, mode, C: Carrier):
+    """In place: move the carrier's nearest result (bits ``U``) to the neighbour of the exact
+    value that ``mode`` wants, given where they differ (``inexact``), whether the exact value
+    is below it there (``negative``: 0/1 in U's dtype) and, for the nearest modes, where it is
+    exactly half-way (``tie``; None: never).  "odd" gives the round-to-odd value."""
+    ut = C.utype
+    if mode == "half_even" or (tie is None and not R.directed(mode)):
+        return U
+    sv = U >> ut(C.width - 1)
+    if mode == "zero":                           # exact nearer zero: magnitude - 1
+        np.not_equal(negative, sv, out=sv)
+        sv &= inexact
+        U -= sv
+        return U
+    if mode == "half_away":                      # a tie whose exact value is farther out
+        np.equal(negative, sv, out=sv)
+        sv &= tie
+        U += sv
+        return U
+    if mode == "odd":              # the truncation (magnitude - 1 where the exact value is
+        np.not_equal(negative, sv, out=sv)       # nearer zero), its lsb set where inexact
+        sv &= inexact
+        U -= sv
+        U |= inexact
+        return U
+    if mode == "up":                             # toward +inf: magnitude + 1 if positive,
+        need = inexact & (negative == 0)         # - 1 if negative
+        away = sv
+    elif mode == "down":
+        need = inexact & (negative == 1)
+        away = sv ^ ut(1)
+    else:                                        # half_up: a tie with the exact value above
+        need = tie & (negative == 0)             # goes toward +inf
+        away = sv
+    n = need.astype(ut)
+    U += n
+    n &= away
+    n <<= ut(1)
+    U -= n
+    return U
+
+
+def _is_half_ulp(U, e, C: Carrier):
+    """|e| is exactly half an ulp of the carrier value with bits U (>= C.eft_floor)."""
+    ut = C.utype
+    half = U & ut(((1 << C.fmt.exp_bits) - 1) << C.fmt.man_bits)
+    half -= ut((C.fmt.man_bits + 1) << C.fmt.man_bits)
+    return (e.view(ut) & ut((1 << (C.width - 1)) - 1)) == half
+
+
+def _sign_bits(x, C: Carrier):
+    return x.view(C.utype) >> C.utype(C.width - 1)
+
+
+# == the operations =============================================================================
+_UFUNC = {"add": np.add, "sub": np.subtract, "mul": np.multiply, "div": np.divide}
+
+
+@lru_cache(maxsize=None)
+def _kernel(op: str, fmt: FloatFormat, mode: str, ftz: bool, P: Plan):
+    """(a, b or None, out, rnd) -> bad: one chunk of an operation by plan ``P``."""
+    C = P.carrier
+    dec = _decoder(fmt, C)
+    check_inputs = fmt.exp_bits < C.fmt.exp_bits
+    inf, emin = fmt.bits_dtype(fmt.inf_bits), C.ftype(2.0 ** fmt.emin)
+    enc = _encoder(fmt, C, mode, _tiny_check(fmt, C, mode, ftz))
+    base = "add" if op == "sub" else op
+    ufunc = _UFUNC.get(op)
+    floor_check = fmt.emin < C.fmt.emin + C.precision    # EFT errors may underflow there
+    floor = C.ftype(C.eft_floor)
+    want_tie = P.residual == "adjust" and mode in ("half_up", "half_away") and base in ("add", "mul")
+
+    def operand(bits):
+        x = dec(bits)
+        if ftz:
+            np.multiply(x, np.abs(x) >= emin, out=x)
+        return x
+
+    def kernel(a, b, out, rnd):
+        with np.errstate(all="ignore"):
+            x = operand(a)
+            if op == "sqrt":
+                y, r = None, np.sqrt(x)
+            else:
+                y = operand(b)
+                r = ufunc(x, y)
+            special = None
+            if P.residual is not None:
+                if base == "add":
+                    if op == "sub":
+                        np.negative(y, out=y)
+                    e = _two_sum_error(x, y, r)
+                    inexact, neg, prod = e != 0, _sign_bits(e, C), r
+                elif base == "mul":
+                    e = _two_product_error(x, y, r, C)
+                    inexact, neg, prod = e != 0, _sign_bits(e, C), r
+                else:                               # the remainder x - r*y or x - r*r
+                    z = r if op == "sqrt" else y
+                    prod = r * z
+                    e = _two_product_error(r, z, prod, C)
+                    rem = x - prod
+                    rem -= e
+                    inexact, neg = rem != 0, _sign_bits(rem, C)
+                    if op == "div":
+                        neg ^= _sign_bits(y, C)        # x/y - r has the sign of rem * y
+                special = ~np.isfinite(e)              # a split overflowed
+                if floor_check:
+                    special |= np.abs(prod) < floor
+                U = r.view(C.utype)
+                tie = _is_half_ulp(U, e, C) if want_tie else None
+                U = _adjust(U, inexact, neg, tie, "odd" if P.residual == "ro" else mode, C)
+            else:
+                U = r.view(C.utype)
+        bad = enc(U, out, rnd)
+        if check_inputs:
+            bad |= (a & inf) == inf
+            if b is not None:
+                bad |= (b & inf) == inf
+        if special is not None:
+            bad |= special
+        return bad
+    return kernel
+
+
+def _chunked(kernel, n: int, out: np.ndarray, arrays, random, chunk: int):
+    """Run ``kernel(*chunks, out_chunk, random_chunk) -> bad`` over chunks: the indices of
+    the lanes it handed back."""
+    if n <= chunk:
+        bad = kernel(*arrays, out, random)
+        return np.zeros(0, np.intp) if bad is None else np.flatnonzero(bad)
+    idx = []
+    for lo in range(0, n, chunk):
+        hi = min(lo + chunk, n)
+        bad = kernel(*(None if x is None else x[lo:hi] for x in arrays), out[lo:hi],
+                     None if random is None else random[lo:hi])
+        if bad is not None and bad.any():
+            idx.append(np.flatnonzero(bad) + lo)
+    return np.concatenate(idx) if idx else np.zeros(0, np.intp)
+
+
+def binary(op, a, b, fmt, mode, ftz, P: Plan, random=None):
+    """+ - * / (``op``) of encodings ``a``, ``b`` by plan ``P``: (encodings, lanes handed
+    back)."""
+    out = np.empty(len(a), fmt.bits_dtype)
+    return out, _chunked(_kernel(op, fmt, mode, ftz, P), len(a), out, (a, b), random,
+                         CHUNK[P.carrier.name])
+
+
+def sqrt(a, fmt, mode, ftz, P: Plan, random=None):
+    out = np.empty(len(a), fmt.bits_dtype)
+    return out, _chunked(_kernel("sqrt", fmt, mode, ftz, P), len(a), out, (a, None), random,
+                         CHUNK[P.carrier.name])
+
+
+def _convert_kernel(src, dst, mode, ftz):
+    dec = _decoder(src, F64)
+    enc = _encoder(dst, F64, mode, _tiny_check(dst, F64, mode, ftz))
+    emin, inf = np.float64(2.0 ** src.emin), src.bits_dtype(src.inf_bits)
+
+    def kernel(a, out, rnd):
+        with np.errstate(all="ignore"):
+            x = dec(a)
+            if ftz:
+                np.multiply(x, np.abs(x) >= emin, out=x)
+        bad = enc(x.view(np.uint64), out, rnd)
+        if src.exp_bits < 11:
+            bad |= (a & inf) == inf
+        return bad
+    return kernel
+
+
+def convert(a, src, dst, mode, ftz, random=None):
+    """Encodings of ``src`` rounded to ``dst`` (float64 carries every format exactly)."""
+    out = np.empty(len(a), dst.bits_dtype)
+    return out, _chunked(_convert_kernel(src, dst, mode, ftz), len(a), out, (a,), random,
+                         CHUNK["f64"])
+
+
+def from_values(v, dst, mode, ftz, random=None):
+    """float64 values (taken as exact) rounded to ``dst``."""
+    enc = _encoder(dst, F64, mode, _tiny_check(dst, F64, mode, ftz))
+    out = np.empty(len(v), dst.bits_dtype)
+    return out, _chunked(lambda x, o, rnd: enc(x.view(np.uint64).copy(), o, rnd), len(v), out,
+                         (np.asarray(v, np.float64),), random, CHUNK["f64"])
+
+
+# == comparisons ================================================================================
+_COMPARE = {"lt": np.less, "le": np.less_equal, "gt": np.greater, "ge": np.greater_equal,
+            "eq": np.equal, "ne": np.not_equal}
+
+
+def compare_carrier(fmt: FloatFormat) -> Carrier:
+    """The narrower carrier that holds every value of ``fmt``."""
+    return F32 if _fits(fmt, F32) else F64
+
+
+def compare(a, b, fmt: FloatFormat, op: str, ftz: bool = False) -> np.ndarray:
+    """IEEE comparison ``op`` ("lt", "le", "gt", "ge", "eq", "ne") of encodings: the
+    carrier's own (NaN unordered, -0 == +0) on their exact values."""
+    C = compare_carrier(fmt)
+    dec, cmp = _decoder(fmt, C), _COMPARE[op]
+    emin = C.ftype(2.0 ** fmt.emin)
+    mag, inf = a.dtype.type(fmt.sign_bit - 1), a.dtype.type(fmt.inf_bits)
+    narrow = fmt.exp_bits < C.fmt.exp_bits          # NaN encodings decode to numbers
+
+    def kernel(x, y, out, rnd):
+        with np.errstate(all="ignore"):
+            u, w = dec(x), dec(y)
+            if ftz:
+                np.multiply(u, np.abs(u) >= emin, out=u)
+                np.multiply(w, np.abs(w) >= emin, out=w)
+            cmp(u, w, out=out)
+        if narrow:
+            nan = (x & mag) > inf
+            nan |= (y & mag) > inf
+            if op == "ne":
+                out |= nan
+            else:
+                out &= ~nan
+        return None
+
+    out = np.empty(len(a), bool)
+    _chunked(kernel, len(a), out, (a, b), None, CHUNK[C.name])
+    return out
