@@ -213,22 +213,22 @@ class Fixed(HostArray):
         return shift(self, n, left=False)
 
     def __lt__(self, other):
-        return _cmp(self, other) < 0
+        return _cmp(self, other, "lt")
 
     def __le__(self, other):
-        return _cmp(self, other) <= 0
+        return _cmp(self, other, "le")
 
     def __gt__(self, other):
-        return _cmp(self, other) > 0
+        return _cmp(self, other, "gt")
 
     def __ge__(self, other):
-        return _cmp(self, other) >= 0
+        return _cmp(self, other, "ge")
 
     def __eq__(self, other):
-        return _cmp(self, other) == 0
+        return _cmp(self, other, "eq")
 
     def __ne__(self, other):
-        return _cmp(self, other) != 0
+        return _cmp(self, other, "ne")
 
     def cast(self, fmt: FixedFormat, rounding: str = FIXED_DEFAULT_ROUNDING,
              overflow: str = "wrap", seed: int | None = None) -> "Fixed":
@@ -410,11 +410,18 @@ def sqrt(a) -> Fixed:
                 (a.raw,), (fa,), o, a.shape)
 
 
-def _cmp(a, b) -> np.ndarray:
+_SIGN_TEST = {"lt": np.less, "le": np.less_equal, "gt": np.greater,
+              "ge": np.greater_equal, "eq": np.equal, "ne": np.not_equal}
+
+
+def _cmp(a, b, op: str) -> np.ndarray:
+    """``a op b`` as a bool array: one compare (its cost is that of the sign of a - b, the
+    same for all six tests); the fast engine tests the values directly."""
     a, b, ra, rb = _pair(a, b)
     fa, fb = a.fmt, b.fmt
-    return _run("fixed.compare", (fa, fb), lambda x, y: micro.compare(x, fa, y, fb),
-                lambda x, y: fast.compare(x, fa, y, fb), (ra, rb), (fa, fb), None, ra.shape)
+    test = _SIGN_TEST[op]
+    return _run("fixed.compare", (fa, fb), lambda x, y: test(micro.compare(x, fa, y, fb), 0),
+                lambda x, y: fast.compare(x, fa, y, fb, op), (ra, rb), (fa, fb), None, ra.shape)
 
 
 def minimum(a, b) -> Fixed:

@@ -50,7 +50,7 @@ from . import rounding as R
 from .float_format import FLOAT32, FLOAT64, FloatFormat
 
 #: Lanes per pass (float32 / float64 carrier): the temporaries of one chunk stay in cache.
-CHUNK = {"f32": 1 << 16, "f64": 1 << 15}
+CHUNK = {"f32": 1 << 16, "f64": 1 << 16}
 
 
 @dataclass(frozen=True)
@@ -227,58 +227,58 @@ def _residual7(rem, k: int, ut):
 
 
 def _rounder(k: int, mode: str, C: Carrier):
-    """U (carrier bits; overwritten), random -> U >> k rounded in ``mode`` (magnitude form:
-    ``rounding.increment`` on the dropped bits) -- a new array or U itself."""
+    """(U, random, dest) -> U >> k rounded in ``mode`` (magnitude form: ``rounding.increment``
+    on the dropped bits), written into ``dest`` (an array of U's dtype, or U itself; U is
+    overwritten)."""
     ut = C.utype
     sk, top = ut(k), ut(C.width - 1)
     if k == 0 or not R.may_increment(mode):
-        return lambda U, rnd: np.right_shift(U, sk, out=U) if k else U
+        def truncate(U, rnd, dest):
+            return np.right_shift(U, sk, out=dest)
+        return truncate
     low = ut((1 << k) - 1)
     if R.needs_random(mode):
-        def stochastic(U, rnd):
+        def stochastic(U, rnd, dest):
             inc = np.less(rnd, _residual7(U & low, k, ut))
-            U >>= sk
-            U += inc
-            return U
+            q = np.right_shift(U, sk, out=dest)
+            q += inc
+            return q
         return stochastic
     if mode == "odd":
-        def odd(U, rnd):
+        def odd(U, rnd, dest):
             t = U & low
             t += low
             t >>= sk                             # 1 where anything is dropped
-            U >>= sk
-            U |= t
-            return U
+            q = np.right_shift(U, sk, out=dest)
+            q |= t
+            return q
         return odd
     half = ut(1 << (k - 1))
     if mode == "half_away":
-        def half_away(U, rnd):
+        def half_away(U, rnd, dest):
             U += half
-            U >>= sk
-            return U
+            return np.right_shift(U, sk, out=dest)
         return half_away
     if mode == "half_even":
         hm1, one = ut((1 << (k - 1)) - 1), ut(1)
 
-        def half_even(U, rnd):
+        def half_even(U, rnd, dest):
             t = U >> sk
             t &= one
             t += hm1
             U += t
-            U >>= sk
-            return U
+            return np.right_shift(U, sk, out=dest)
         return half_even
     if mode == "half_up":
-        def half_up(U, rnd):
+        def half_up(U, rnd, dest):
             s = U >> top                         # ties toward +inf: half - 1 if negative
             U += half
             U -= s
-            U >>= sk
-            return U
+            return np.right_shift(U, sk, out=dest)
         return half_up
     one = ut(1)
 
-    def directed(U, rnd):                        # up / down: 2**k - 1 added by sign
+    def directed(U, rnd, dest):                  # up / down: 2**k - 1 added by sign
         s = U >> top
         if mode == "up":
             s -= one                             # all ones where positive
@@ -286,8 +286,7 @@ def _rounder(k: int, mode: str, C: Carrier):
             np.negative(s, out=s)                # all ones where negative
         s &= low
         U += s
-        U >>= sk
-        return U
+        return np.right_shift(U, sk, out=dest)
     return directed
 
 
@@ -308,16 +307,18 @@ def _encoder(fmt: FloatFormat, C: Carrier, mode: str, tiny_check: bool):
 
     def enc(U, out, rnd):
         tiny = np.bitwise_and(U, abs_mask) < tiny_bits if tiny_check else None
-        q = rnd_fn(U, rnd)
+        q = rnd_fn(U, rnd, out if in_place else U)
         mag = q & mag_mask
         if rebias:
             mag -= rebias
-        bad = np.subtract(mag, lo) >= span
+        bad = np.subtract(mag, lo, out=mag) >= span
         if tiny is not None:
             bad |= tiny
-        if in_place:
-            out[...] = q
-        else:
+        if not in_place:
+            if rebias:
+                mag += lo                    # (mag was lowered by lo for the range test)
+            else:
+                mag = q & mag_mask
             q >>= s_sign
             q <<= s_back
             np.bitwise_or(q, mag, out=out, casting="unsafe")
@@ -325,11 +326,14 @@ def _encoder(fmt: FloatFormat, C: Carrier, mode: str, tiny_check: bool):
     return enc
 
 
-def _tiny_check(fmt: FloatFormat, C: Carrier, mode: str, ftz: bool) -> bool:
-    """Whether ``encode`` must hand back values below 2**emin: a carrier with the format's
-    exponent range holds them as its own subnormals, rounded on a coarser grid; and
-    stochastic rounding on the subnormal grid differs from the normal one."""
-    return fmt.exp_bits == C.fmt.exp_bits or (R.needs_random(mode) and not ftz)
+def _tiny_check(fmt: FloatFormat, C: Carrier, mode: str, ftz: bool, exact: bool = False) -> bool:
+    """Whether ``encode`` must hand back values below 2**emin before rounding: where a carrier
+    with the format's exponent range holds an inexact value as its own subnormal (rounded on
+    a coarser grid), or rounds an exact one on the subnormal grid where flush-to-zero wants the
+    unbounded-exponent one; and for stochastic rounding, whose subnormal grid is not the
+    normal one."""
+    same = fmt.exp_bits == C.fmt.exp_bits
+    return (same and (ftz or not exact)) or (R.needs_random(mode) and not ftz)
 
 
 def encode(U: np.ndarray, fmt: FloatFormat, C: Carrier, mode: str, random=None,
@@ -443,14 +447,22 @@ def _kernel(op: str, fmt: FloatFormat, mode: str, ftz: bool, P: Plan):
     dec = _decoder(fmt, C)
     check_inputs = fmt.exp_bits < C.fmt.exp_bits
     inf, emin = fmt.bits_dtype(fmt.inf_bits), C.ftype(2.0 ** fmt.emin)
-    enc = _encoder(fmt, C, mode, _tiny_check(fmt, C, mode, ftz))
     base = "add" if op == "sub" else op
+    enc = _encoder(fmt, C, mode, _tiny_check(fmt, C, mode, ftz, exact=base == "add"))
     ufunc = _UFUNC.get(op)
-    floor_check = fmt.emin < C.fmt.emin + C.precision    # EFT errors may underflow there
-    floor = C.ftype(C.eft_floor)
     want_tie = P.residual == "adjust" and mode in ("half_up", "half_away") and base in ("add", "mul")
+    # Dekker's errors may underflow, and the half-ulp test needs a normal ulp, below
+    # C.eft_floor (TwoSum is exact everywhere): in formats whose range reaches there
+    floor_check = fmt.emin < C.fmt.emin + C.precision and (base != "add" or want_tie)
+    floor = C.ftype(C.eft_floor)
+
+    # binary32 / binary64 operands are read as views unless the kernel writes them
+    writes = ftz or (op == "sub" and P.residual is not None)
+    view = fmt == C.fmt and not writes
 
     def operand(bits):
+        if view and bits.dtype == C.utype:
+            return bits.view(C.ftype)
         x = dec(bits)
         if ftz:
             np.multiply(x, np.abs(x) >= emin, out=x)
@@ -483,7 +495,7 @@ def _kernel(op: str, fmt: FloatFormat, mode: str, ftz: bool, P: Plan):
                     inexact, neg = rem != 0, _sign_bits(rem, C)
                     if op == "div":
                         neg ^= _sign_bits(y, C)        # x/y - r has the sign of rem * y
-                special = ~np.isfinite(e)              # a split overflowed
+                special = ~np.isfinite(e)    # an operand or the result not finite, a split overflow
                 if floor_check:
                     special |= np.abs(prod) < floor
                 U = r.view(C.utype)
@@ -534,7 +546,7 @@ def sqrt(a, fmt, mode, ftz, P: Plan, random=None):
 
 def _convert_kernel(src, dst, mode, ftz):
     dec = _decoder(src, F64)
-    enc = _encoder(dst, F64, mode, _tiny_check(dst, F64, mode, ftz))
+    enc = _encoder(dst, F64, mode, _tiny_check(dst, F64, mode, ftz, exact=True))
     emin, inf = np.float64(2.0 ** src.emin), src.bits_dtype(src.inf_bits)
 
     def kernel(a, out, rnd):
@@ -558,7 +570,7 @@ def convert(a, src, dst, mode, ftz, random=None):
 
 def from_values(v, dst, mode, ftz, random=None):
     """float64 values (taken as exact) rounded to ``dst``."""
-    enc = _encoder(dst, F64, mode, _tiny_check(dst, F64, mode, ftz))
+    enc = _encoder(dst, F64, mode, _tiny_check(dst, F64, mode, ftz, exact=True))
     out = np.empty(len(v), dst.bits_dtype)
     return out, _chunked(lambda x, o, rnd: enc(x.view(np.uint64).copy(), o, rnd), len(v), out,
                          (np.asarray(v, np.float64),), random, CHUNK["f64"])

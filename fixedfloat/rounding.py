@@ -425,6 +425,9 @@ def round_shift_right(value, shift: int, mode: str, random=None):
     if shift <= 0:
         return value * (1 << -shift)
     v = value
+    if isinstance(v, np.ndarray) and v.dtype in (np.int64, np.uint64) and shift <= 62 \
+            and not needs_random(mode):
+        return _shift_right_words(v, shift, mode)
     if isinstance(v, np.ndarray) and v.dtype != object and shift > 60:
         v = v.astype(object)
     q = v >> shift                          # floor
@@ -438,6 +441,42 @@ def round_shift_right(value, shift: int, mode: str, random=None):
     if not isinstance(q, np.ndarray):
         return q + int(inc)                 # a Python int stays a Python int
     return q + (inc.astype(object) if q.dtype == object else inc)
+
+
+def _shift_right_words(v: np.ndarray, shift: int, mode: str) -> np.ndarray:
+    """``round_shift_right`` of int64 / uint64 words (shift <= 62, not "stochastic"): the
+    rule of ``increment`` (floor form) read as an addend to the dropped bits ``rem`` -- the
+    word-level form of ``GuardField``: the increment is the carry of ``rem + addend`` into
+    bit ``shift``, with addend ``(2**shift - 1) * term`` for an "inexact" test (a carry iff
+    rem > 0 and the term holds) and ``2**(shift-1) - 1 + term`` for a "half" test (a carry
+    iff rem > half, or rem == half and the term holds).  No intermediate exceeds
+    2**(shift+1)."""
+    dt = v.dtype.type
+    s = dt(shift)
+    q = v >> s
+    if not may_increment(mode, floor=True):
+        return q
+    test, term = _INCREMENT[mode]
+    src = _TERMS[term][1]
+    if src is True or src is False:
+        t = int(src)
+    elif src in ("lsb", "not lsb"):
+        t = q & dt(1)
+        if src == "not lsb":
+            t ^= dt(1)
+    else:                                   # the sign of the value (words of unsigned: +)
+        t = (v < 0).astype(v.dtype) if v.dtype == np.int64 else 0
+        if src == "not negative":
+            t = 1 - t
+    rem = v & dt((1 << shift) - 1)
+    if test == "inexact":
+        rem += dt((1 << shift) - 1) * t if not isinstance(t, int) else dt(((1 << shift) - 1) * t)
+    else:
+        rem += dt((1 << (shift - 1)) - 1)
+        rem += t if not isinstance(t, int) else dt(t)
+    rem >>= s
+    q += rem
+    return q
 
 
 # -- micro-op twin (the microcode programs) ------------------------------------------
