@@ -2,7 +2,7 @@
 
 Every cycle the library reports comes from this table: the microcode engine
 charges these entries as it runs, and the fast engine charges the totals the
-microcode produced (see ``fixedfloat.dispatch``).  No other module writes a
+microcode produced (see ``fixedfloat.engine.dispatch``).  No other module writes a
 cycle count.
 
 The cost rule
@@ -12,7 +12,9 @@ A PixelFlow processing element (seed 5.1) has 256 bytes of pixel memory, an
 single-ported byte memory: **one cycle per byte read from or written to pixel
 memory**, ALU work overlapped with the accesses, and **one cycle for an
 instruction that touches no memory** (setting the carry flag, loading the
-enable flag).  Under that rule a byte add ``c = a + b`` is 2 reads + 1 write
+enable flag).  A byte the host writes into each PE for one operation (the
+random plane of stochastic rounding, ``fixedfloat.rounding``) is one write.
+Under that rule a byte add ``c = a + b`` is 2 reads + 1 write
 = 3 cycles, and a 16-bit add is 2 * 3 + 1 (clear carry) = 7 cycles, which is
 Table 2's 0.07 us at 100 MHz; the 32-bit add is then 4 * 3 + 1 = 13 cycles
 (0.13 us).  The add rows are thus *explained* by the rule, not fitted.
@@ -61,8 +63,9 @@ functions, shaders -- is a prediction of this table.
 
 from __future__ import annotations
 
-#: PE clock.  The paper does not state it; 100 MHz is the working assumption
-#: (DESIGN.md): it makes Table 2's 16-bit add exactly 7 cycles.
+#: PE clock.  The paper does not state it; 100 MHz is the working assumption (the
+#: README's "fixedfloat: the processing element"): with the cost rule above it makes
+#: Table 2's 16-bit add exactly 7 cycles.
 CLOCK_HZ = 100_000_000
 
 #: Cycles per micro-operation.  Key: micro-op name used by ``fixedfloat.alu``.
@@ -83,6 +86,8 @@ MICRO_OP_CYCLES: dict[str, int] = {
     "divstep": 3,    # shift-in + add/subtract one remainder byte: 2 reads + 1 write
     "store": 1,      # write a byte held in the ALU (a multiply row's carry): 1 write
     "flag": 1,       # set/clear the carry flag, or load the enable flag: no memory
+    "random": 1,     # the host writes this op's random byte into each PE (stochastic
+                     # rounding, fixedfloat.rounding): 1 write
     # -- placeholder (neither the rule nor the paper gives it) ---------------
     "texture": 100,  # one texture-memory lookup per PE, issued by sim.isa.TextureLookup;
                      # uncalibrated placeholder: the paper gives no lookup time

@@ -17,6 +17,7 @@ from functools import lru_cache
 import numpy as np
 
 from . import alu
+from . import rounding as R
 from . import words as W
 from .fixed_format import FixedFormat, bits_for
 from .byteplanes import from_planes
@@ -82,32 +83,31 @@ def _wrap_top(w: Word, out: FixedFormat, k: W.Consts) -> Word:
 
 def _round_increment(x: Word, s: int, floor_lsb: np.ndarray, signed: bool, mode: str,
                      k: W.Consts) -> np.ndarray | None:
-    """The flag that rounds ``floor(x / 2**s)`` to ``mode`` (None: never)."""
-    if mode == "down":
+    """The flag that rounds ``floor(x / 2**s)`` to ``mode`` (None: never):
+    ``rounding.micro_increment`` in floor form, from the round bit (bit s-1)
+    and the sticky of the bits below it."""
+    if not R.may_increment(mode, floor=True):
         return None
+    if R.needs_random(mode):
+        return R.micro_increment(mode, R.RoundSticky(None, None, residual=_residual7(x, s, k)),
+                                 None, None, floor=True)
     lanes = x.lanes
     g = alu.flag_from(W.shr(x, s - 1, 1, k).b[0])                  # guard: bit s-1
-    nlow = s - 1                                                   # sticky: bits below it
-    if nlow > 0:
-        q, r = divmod(nlow, 8)
-        low = list(x.b[:q])
-        if r:
-            low.append(alu.and_(W.extend(x, q + 1, k).b[q], k((1 << r) - 1)))
-        sticky = W.nonzero(Word(low, False), k)
-    else:
-        sticky = alu.flag_const(0, lanes)
+    # sticky: bits below it
+    sticky = W.low_nonzero(x, s - 1, k) if s > 1 else alu.flag_const(0, lanes)
     neg = W.negative(x) if signed else alu.flag_const(0, lanes)
-    if mode == "up":
-        return alu.flag_or(g, sticky)
-    if mode == "zero":
-        return alu.flag_and(neg, alu.flag_or(g, sticky))
-    if mode == "half_up":
-        return g
-    if mode == "half_even":
-        return alu.flag_and(g, alu.flag_or(sticky, alu.flag_from(floor_lsb)))
-    if mode == "half_away":
-        return alu.flag_and(g, alu.flag_or(sticky, alu.flag_not(neg)))
-    raise ValueError(f"unknown rounding mode {mode!r}")
+    return R.micro_increment(mode, R.RoundSticky(g, sticky), neg, lambda: alu.flag_from(floor_lsb),
+                             floor=True)
+
+
+def _residual7(x: Word, s: int, k: W.Consts) -> np.ndarray:
+    """RO7 of the dropped bits s-1..0 of ``x`` as a byte (``rounding.residual7``):
+    bits s-1..s-6 on bits 6..1, bit 0 set iff any of bits s-7..0 is."""
+    if s <= 7:                           # no bit below the sixth: the bits themselves
+        return alu.and_(W.shl(Word(x.b, False), 7 - s, 1, k).b[0], k(0x7F))
+    xe = W.extend(x, max(x.nbytes, (s + 7) // 8 + 1), k)     # dropped bits may lie in the extension
+    j = alu.and_(W.shr(xe, s - 7, 1, k).b[0], k(0x7E))
+    return alu.or_masked(W.low_nonzero(xe, s - 6, k), j, k(1))
 
 
 @lru_cache(maxsize=4096)
@@ -118,7 +118,7 @@ def _cast_plan(lo: int, hi: int, exp: int, out: FixedFormat, rounding: str, over
     if s <= 0:
         lo, hi = lo << -s, hi << -s
     else:
-        lo, hi = lo >> s, (hi >> s) + (1 if rounding != "down" else 0)
+        lo, hi = lo >> s, (hi >> s) + R.may_increment(rounding, floor=True)
     nb = (bits_for(lo, hi, lo < 0) + 7) // 8
     if overflow == "wrap":
         nb = min(nb, out.nbytes)
@@ -135,11 +135,7 @@ def cast_word(x: Word, xe: Exact, out: FixedFormat, rounding: str, overflow: str
         v = W.shr(Word(x.b, xe.signed), s, nb, k)
         inc = _round_increment(Word(x.b, xe.signed), s, v.b[0], xe.signed, rounding, k)
         if inc is not None:
-            c, out_b = inc, []
-            for byte in v.b:
-                byte, c = alu.add(byte, k(0), c)
-                out_b.append(byte)
-            v = Word(out_b, lo < 0)
+            v = W.add_flag(v, inc, k)
         v = Word(v.b, lo < 0)
     if out.min_raw <= lo and hi <= out.max_raw and v.nbytes >= 1:
         return Word(W.extend(v, out.nbytes, k).b, out.signed)

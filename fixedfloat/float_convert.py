@@ -2,16 +2,17 @@
 
 API
 ---
-``to_fixed(x: Float, fmt: FixedFormat, rounding="zero", overflow="wrap") -> Fixed``
+``to_fixed(x: Float, fmt: FixedFormat, rounding="zero", overflow="wrap", seed=None) -> Fixed``
     (also ``Float.to_fixed``).  ``x * 2**fmt.exp`` rounded once to an integer
-    with ``rounding`` (any of ``rounding.ROUNDING_MODES``), then wrapped modulo
+    with ``rounding`` (any of ``rounding.ROUNDING_MODES``; the magnitude is
+    rounded; ``seed`` for "stochastic"), then wrapped modulo
     ``2**fmt.size`` or saturated to the format's range (``overflow``).  Exact:
     every bit of ``x`` that fits the format is kept (binary32 -> fixed<64,32>
     keeps all of them for |x| < 2**31).  NaN -> 0.  +-inf -> the format's
     max / min in *both* overflow modes (an infinity has no low bits to wrap).
     ``-0`` -> 0.
 
-``from_fixed(x: Fixed, fmt: FloatFormat = FLOAT32, rounding=None) -> Float``
+``from_fixed(x: Fixed, fmt: FloatFormat = FLOAT32, rounding=None, seed=None) -> Float``
     (also ``Float.from_fixed``).  The exact value of ``x`` (any FixedFormat up
     to 64 bits, signed or not, any exponent) rounded once to ``fmt`` with
     ``rounding`` (default: the current mode): overflow -> inf or the largest
@@ -37,38 +38,40 @@ Flush-to-zero (``floating.flush_to_zero``) applies: subnormal Float operands
 read as signed zeros; subnormal Float results become signed zeros.
 
 Engines: every op goes through ``engine.dispatch``.  The microcode programs
-below use ``fixedfloat.words`` / ``fixedfloat.alu`` micro-ops only, with no
+(``float_microcode.fixed_convert``) use ``fixedfloat.words`` / ``fixedfloat.alu`` micro-ops only, with no
 data-dependent Python control flow: variable shifts are masked power-of-two
-steps, leading-zero normalisation is masked steps, rounding adds a
-mode-dependent increment computed from the lsb, round and sticky bits.  The
-fast engine computes the same bits with numpy: for binary32 / binary64 (and
-fixed exponents within +-900) on numpy's IEEE floats -- exact power-of-two
-scaling, floor/ceil/trunc/rint, one correctly rounded float64 -> float32
-step moved to its neighbour for the other modes -- with the rare lanes that
-arithmetic cannot do exactly (NaN, inf, wrapping beyond int64, fixed values
-over 53 bits) recomputed by the exact int64 path, which also serves every
-other format.
+steps, leading-zero normalisation is masked steps, rounding adds the
+increment of ``rounding.micro_increment`` (from the lsb, round and sticky
+bits; "stochastic": from the RO7 byte of the ``_guard(mode)`` = 7 bits kept
+below the integer).  The fast engine computes the same bits with numpy: for
+binary32 / binary64 (and fixed exponents within +-900) on numpy's IEEE floats
+-- exact power-of-two scaling, floor/ceil/trunc/rint, one correctly rounded
+(nearest-even) float64 -> float32 step -- with the rare lanes that arithmetic
+cannot do exactly (NaN, inf, wrapping beyond int64, fixed values over 53
+bits) recomputed by the exact int64 path, which also serves every other
+format, binary32 results in the other modes and every "stochastic"
+conversion (its per-lane random numbers forbid redoing lanes apart).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from . import alu
+from . import rounding as R
+from . import float_carrier as _fc
 from . import float_fast as _ff
-from . import words as W
+from .float_microcode import fixed_convert as _mc
 from .engine import dispatch
 from .fixed import Fixed, cast as _fixed_cast
 from .fixed_format import FixedFormat
 from .float_format import FLOAT32, FLOAT64, FloatFormat
 from .floating import Float, ftz_enabled
-from .rounding import check_overflow, check_rounding, current_rounding
+from .rounding import check_overflow, op_rounding
 
 __all__ = ["to_fixed", "from_fixed", "ldexp", "frexp", "FREXP_EXP_FORMAT", "N_LIMIT"]
 
 U64 = np.uint64
 I64 = np.int64
-NEAREST = ("half_even", "half_away", "half_up")
 
 #: Format of frexp's exponent.
 FREXP_EXP_FORMAT = FixedFormat(16, 0)
@@ -98,22 +101,10 @@ def _bitlen_u64(x: np.ndarray) -> np.ndarray:
 def _round_inc(q, rem, half, s, neg, mode):
     """Rounding increment (bool) of ``q`` = floor(mag / 2**s), ``rem`` the
     dropped bits, ``half`` = 2**(s-1) (for s > 0), magnitude of a value with
-    sign ``neg``."""
-    inexact = rem != 0
-    pos = s > 0
-    above = pos & (rem > half)
-    tie = pos & (rem == half) & inexact
-    if mode == "zero":
-        return np.zeros(q.shape, bool)
-    if mode == "down":
-        return inexact & neg
-    if mode == "up":
-        return inexact & ~neg
-    if mode == "half_even":
-        return above | (tie & ((q & 1) == 1))
-    if mode == "half_away":
-        return above | tie
-    return above | (tie & ~neg)          # half_up
+    sign ``neg`` (``rounding.increment``, magnitude form)."""
+    rnd = (s > 0) & (rem >= half)
+    return R.increment(mode, neg, (q & 1) == 1, rnd, (rem - np.where(rnd, half, 0)) != 0,
+                       residual=lambda: R.residual7(rem, s))
 
 
 def _int_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
@@ -153,7 +144,7 @@ def _int_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz)
     return np.where(nan, np.zeros((), dt), raw).astype(dt)
 
 
-def _int_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
+def _int_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz, random=None):
     if src.signed:
         r = raw.astype(I64)
         neg = r < 0
@@ -166,7 +157,7 @@ def _int_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
     sticky = (mag & ((U64(1) << sh) - U64(1))) != 0
     sig = (mag >> sh).astype(I64)
     E = sh.astype(I64) - src.exp
-    return _ff.round_pack(neg.astype(I64), sig, E, sticky, dst, mode, ftz)
+    return _ff.round_pack(neg.astype(I64), sig, E, sticky, dst, mode, ftz, random)
 
 
 def _int_ldexp(bits, n, fmt: FloatFormat, mode, ftz):
@@ -209,10 +200,10 @@ def _int_frexp(bits, fmt: FloatFormat, mode, ftz):
 #   underflow, which only matters where floor / ceil would see a zero
 #   (handled where it is done);
 # * floor / ceil / trunc / rint of a float are exact, and so is a - floor(a)
-#   for a >= 0 (Sterbenz), which the half_away / half_up rules compare with 1/2;
+#   for a >= 0 (Sterbenz), which the other modes' rule (``rounding.increment``)
+#   reads the round and sticky bits from;
 # * float64 -> float32 (cvtsd2ss) is one correctly rounded (nearest-even)
-#   step; the directed and half_away / half_up modes then move to the
-#   neighbour (np.nextafter) decided by exact float64 comparisons.
+#   step, so binary32 results in the other modes take the int64 path.
 #
 # Lanes the native arithmetic cannot do exactly (NaN, inf, out-of-range
 # to_fixed results, fixed values of more than 53 bits) are recomputed by the
@@ -220,7 +211,6 @@ def _int_frexp(bits, fmt: FloatFormat, mode, ftz):
 _NATIVE = {FLOAT32: np.float32, FLOAT64: np.float64}
 _EXP_LIMIT = 900
 _F32_MIN_NORMAL = 2.0 ** -126
-_F32_OVER_TIE = 2.0 ** 128 - 2.0 ** 103      # midway between max binary32 and 2**128
 
 
 def _native_view(bits, fmt: FloatFormat):
@@ -228,10 +218,30 @@ def _native_view(bits, fmt: FloatFormat):
     return np.asarray(bits).astype(fmt.bits_dtype, copy=False).view(_NATIVE[fmt])
 
 
+def _carrier_values(bits, fmt: FloatFormat):
+    """The exact values of encodings of any format as numpy floats: float32 for formats
+    inside binary32, else float64 (``float_carrier.decode``; binary32 and binary64 are
+    views).  Infinities and NaNs of formats with fewer exponent bits than their carrier
+    come out as finite numbers: ``_carrier_specials`` flags them."""
+    if fmt in _NATIVE:
+        return _native_view(bits, fmt)
+    C = _fc.compare_carrier(fmt)
+    return _fc.decode(np.asarray(bits), fmt, C)
+
+
+def _carrier_specials(bits, fmt: FloatFormat):
+    """Lanes that ``_carrier_values`` did not decode to infinities or NaNs but should have
+    (None when there are none)."""
+    if fmt.exp_bits == _fc.compare_carrier(fmt).fmt.exp_bits:
+        return None
+    sp = _fc.special_inputs(np.asarray(bits), fmt)
+    return sp if sp.any() else None
+
+
 def _flush_native(x, fmt: FloatFormat):
     """Subnormals -> signed zeros (numpy floats of ``fmt``)."""
-    tiny = x.dtype.type(2.0 ** (fmt.emin))
-    return np.where(np.abs(x) < tiny, np.copysign(x.dtype.type(0), x), x)
+    with np.errstate(invalid="ignore"):                        # (signaling NaNs)
+        return x * (np.abs(x) >= x.dtype.type(2.0 ** fmt.emin))   # x * 0 keeps x's sign
 
 
 _NATIVE_ROUND = {"zero": np.trunc, "down": np.floor, "up": np.ceil, "half_even": np.rint}
@@ -239,16 +249,15 @@ _NATIVE_ROUND = {"zero": np.trunc, "down": np.floor, "up": np.ceil, "half_even":
 
 def _round_native(v, mode, in_place=False):
     """``v`` (float array) rounded to integers in ``mode``; exact (inf, NaN
-    kept).  ``in_place``: ``v`` may be overwritten."""
+    kept).  ``in_place``: ``v`` may be overwritten.  The CPU rounds in the
+    modes it has (``_NATIVE_ROUND``); the others apply ``rounding.increment``
+    to the truncated magnitude."""
     if mode in _NATIVE_ROUND:
         return _NATIVE_ROUND[mode](v, out=v if in_place else None)
     a = np.abs(v)
     f = np.floor(a)
     d = a - f                                   # exact: the fraction of |v|
-    if mode == "half_away":
-        inc = d >= 0.5
-    else:                                       # half_up: ties toward +inf
-        inc = np.where(v < 0, d > 0.5, d >= 0.5)
+    inc = R.increment(mode, v < 0, np.fmod(f, 2) == 1, d >= 0.5, (d != 0) & (d != 0.5))
     return np.copysign(f + inc, v)
 
 
@@ -262,18 +271,31 @@ def _fix_lanes(out, bad, compute):
 
 
 def _native_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
-    x = _native_view(bits, src)
+    """``_int_to_fixed`` on numpy floats (comment above); any format: its carrier values
+    (``_carrier_values``), the infinities and NaNs of narrow formats by the int path."""
+    raw = _float_to_fixed(bits, src, out, mode, overflow, ftz)
+    sp = _carrier_specials(bits, src)
+    if sp is not None:
+        flat = np.asarray(bits).reshape(-1)
+        raw = _fix_lanes(raw, sp, lambda i: _int_to_fixed(flat[i], src, out, mode, overflow, ftz)
+                         .astype(raw.dtype))
+    return raw
+
+
+def _float_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
+    x = _carrier_values(bits, src)
     if ftz:
         x = _flush_native(x, src)
-    if src == FLOAT32 and 0 <= out.exp <= 127:  # 2**exp a float32: the product exact or inf
+    if x.dtype == np.float32 and 0 <= out.exp <= 127:  # 2**exp a float32: exact or inf
         v = x * np.float32(2.0 ** out.exp) if out.exp else x
     else:
         v = x.astype(np.float64, copy=False)
         if out.exp:
             v = v * (2.0 ** out.exp)
-        if src == FLOAT64 and out.exp < 0 and mode in ("up", "down"):
+        if src.emin - src.man_bits + out.exp < -1074 and R.directed(mode):
             # an underflow to zero would lose the sign of the rounding; 0 and
-            # +-1 are then the only results: use the unscaled value (|x| < 1)
+            # +-1 are then the only results, and a directed mode picks one by
+            # sign and exactness alone: use the unscaled value (|x| < 1)
             v = np.where(v == 0, x, v)
     r = _round_native(v, mode, in_place=v is not x)
     s, signed = out.size, out.signed
@@ -313,32 +335,16 @@ def _native_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, f
     return raw.view(U64) if _fixed_raw_dtype(out) is U64 else raw
 
 
-def _f64_to_f32(v, mode, ftz):
-    """float64 values (exact; +-inf allowed, no NaN) rounded once to binary32 in
-    ``mode`` (``ftz``: results below 2**-126 after rounding with an unbounded
-    exponent become signed zeros), as float32."""
+def _f64_to_f32(v, ftz):
+    """float64 values (exact; +-inf allowed, no NaN) rounded once to binary32,
+    nearest-even (``ftz``: results below 2**-126 after rounding with an
+    unbounded exponent become signed zeros), as float32."""
     y = v.astype(np.float32)                                  # nearest-even
-    if mode != "half_even":
-        yd = y.astype(np.float64)
-        if mode == "down":
-            y = np.where(yd > v, np.nextafter(y, np.float32(-np.inf)), y)
-        elif mode == "up":
-            y = np.where(yd < v, np.nextafter(y, np.float32(np.inf)), y)
-        elif mode == "zero":
-            y = np.where(np.abs(yd) > np.abs(v), np.nextafter(y, np.float32(0)), y)
-        else:
-            d = v - yd                                        # exact (Sterbenz)
-            n = np.nextafter(y, np.where(d > 0, np.float32(np.inf), np.float32(-np.inf)))
-            tie = (d != 0) & (n.astype(np.float64) - v == d)  # v midway between y and n
-            pick = tie & ((np.abs(n) > np.abs(y)) if mode == "half_away" else (n > y))
-            y = np.where(pick, n, y)
-            if mode == "half_up":   # the tie between -max and -2**128 goes to -max
-                y = np.where(v == -_F32_OVER_TIE, np.float32(-np.finfo(np.float32).max), y)
     if ftz:
         tiny = np.flatnonzero(np.abs(v) < _F32_MIN_NORMAL)
         if tiny.size:
             vt = v[tiny]
-            yt = _f64_to_f32(vt * 2.0 ** 64, mode, False)     # exponent unbounded
+            yt = _f64_to_f32(vt * 2.0 ** 64, False)           # exponent unbounded
             keep = np.abs(yt) >= np.float32(_F32_MIN_NORMAL * 2.0 ** 64)
             y = np.array(y, copy=True)
             y[tiny] = np.where(keep, np.copysign(np.float32(_F32_MIN_NORMAL), vt),
@@ -381,7 +387,7 @@ def _native_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
     if dst == FLOAT64:
         out = v.view(U64)                       # exact: no rounding
     else:
-        out = _f64_to_f32(v, mode, ftz).view(np.uint32)
+        out = _f64_to_f32(v, ftz).view(np.uint32)
     if bad is not None:
         out = _fix_lanes(out, bad, lambda i: _int_from_fixed(raw[i], src, dst, mode, ftz))
     return out
@@ -391,11 +397,11 @@ def _native_ldexp(bits, n, fmt: FloatFormat, mode, ftz):
     x = _native_view(bits, fmt)
     if ftz:
         x = _flush_native(x, fmt)
-    if mode == "half_even" and not ftz:
-        y = np.ldexp(x, n.astype(np.int32))     # C ldexp: correctly rounded
+    if not ftz:
+        y = np.ldexp(x, n.astype(np.int32))     # C ldexp: correctly rounded (nearest-even)
     else:                                       # binary32 only
         k = np.clip(n.astype(np.int32), -400, 400)     # beyond, every result saturates
-        y = _f64_to_f32(np.ldexp(x.astype(np.float64), k), mode, ftz)
+        y = _f64_to_f32(np.ldexp(x.astype(np.float64), k), ftz)
     y = y.view(fmt.bits_dtype)
     nan = np.isnan(x)
     if nan.any():
@@ -414,21 +420,46 @@ def _native_frexp(bits, fmt: FloatFormat):
 
 
 def _fast_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
-    if src in _NATIVE and abs(out.exp) <= _EXP_LIMIT:
+    # (the native paths redo some lanes on their own: not with per-lane random numbers)
+    if abs(out.exp) <= _EXP_LIMIT and not R.needs_random(mode):
         with np.errstate(all="ignore"):
             return _native_to_fixed(bits, src, out, mode, overflow, ftz)
     return _int_to_fixed(bits, src, out, mode, overflow, ftz)
 
 
 def _fast_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
-    if dst in _NATIVE and abs(src.exp) <= _EXP_LIMIT:
+    if abs(src.exp) > _EXP_LIMIT:
+        return _int_from_fixed(raw, src, dst, mode, ftz)
+    if dst in _NATIVE and not R.needs_random(mode) and (dst == FLOAT64 or mode == "half_even"):
         with np.errstate(all="ignore"):
             return _native_from_fixed(raw, src, dst, mode, ftz)
-    return _int_from_fixed(raw, src, dst, mode, ftz)
+    return _carrier_from_fixed(raw, src, dst, mode, ftz)
+
+
+def _carrier_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
+    """The exact float64 value of each raw (|raw| < 2**53; scaled by 2**-exp, exact in
+    float64's normal range), rounded once to ``dst`` by ``float_carrier``; the lanes it
+    hands back and the wider raws by the int path (with their own random numbers)."""
+    with np.errstate(all="ignore"):
+        v = raw.astype(np.float64)
+        if src.exp:
+            v *= 2.0 ** -src.exp
+    big = None
+    if src.size > 53:
+        big = ~(np.abs(v) < 2.0 ** (53 - src.exp))
+        v = np.where(big, 0.0, v) if big.any() else v
+    rnd = R.random_for(mode, len(raw)) if R.needs_random(mode) else None
+    out, idx = _fc.from_values(v, dst, mode, ftz, rnd)
+    if big is not None and big.any():
+        idx = np.union1d(idx, np.flatnonzero(big))
+    if idx.size:
+        out[idx] = _int_from_fixed(raw[idx], src, dst, mode, ftz,
+                                   None if rnd is None else rnd[idx]).astype(out.dtype)
+    return out
 
 
 def _fast_ldexp(bits, n, fmt: FloatFormat, mode, ftz):
-    if fmt == FLOAT32 or (fmt == FLOAT64 and mode == "half_even" and not ftz):
+    if mode == "half_even" and (fmt == FLOAT32 or (fmt == FLOAT64 and not ftz)):
         with np.errstate(all="ignore"):
             return _native_ldexp(bits, n, fmt, mode, ftz)
     return _int_ldexp(bits, n, fmt, mode, ftz)
@@ -443,364 +474,39 @@ def _fast_frexp(bits, fmt: FloatFormat, mode, ftz):
 
 
 # =============================================================================
-# microcode engine (byte programs)
-# =============================================================================
-def _and_const(w: W.Word, mask: int, k: W.Consts) -> W.Word:
-    out = []
-    for i, x in enumerate(w.b):
-        mb = (mask >> (8 * i)) & 0xFF
-        out.append(x if mb == 0xFF else (k(0) if mb == 0 else alu.and_(x, k(mb))))
-    return W.Word(out, False)
-
-
-def _bit(byte: np.ndarray, j: int, k: W.Consts) -> np.ndarray:
-    """Flag = bit j (0..7) of a byte."""
-    return alu.flag_from(byte if j == 0 else alu.funnel(k(0), byte, j))
-
-
-def _word_bit(w: W.Word, j: int, k: W.Consts) -> np.ndarray:
-    return _bit(w.b[j // 8], j % 8, k)
-
-
-def _ult(a: W.Word, b: W.Word, k: W.Consts) -> np.ndarray:
-    """Flag: unsigned ``a < b`` (a compare chain, low byte first)."""
-    n = max(a.nbytes, b.nbytes)
-    a, b = W.extend(W.Word(a.b, False), n, k), W.extend(W.Word(b.b, False), n, k)
-    c = alu.flag_const(0, a.lanes)
-    for x, y in zip(a.b, b.b):
-        c = alu.compare(x, y, c)
-    return c
-
-
-def _slt(a: W.Word, value: int, k: W.Consts) -> np.ndarray:
-    """Flag: signed word ``a < value`` (constant): compare with the sign bits
-    flipped (offset binary turns the signed order into the unsigned one)."""
-    n = a.nbytes
-    top = 1 << (8 * n - 1)
-    flip = W.Word(a.b[:-1] + [alu.xor(a.b[-1], k(0x80))], False)
-    v = (value + top) & ((1 << (8 * n)) - 1)
-    return _ult(flip, W.const_word(v, n, k, False), k)
-
-
-def _is_zero(w: W.Word, k: W.Consts) -> np.ndarray:
-    return alu.flag_not(W.nonzero(w, k))
-
-
-def _add_flag(w: W.Word, flag: np.ndarray, k: W.Consts) -> W.Word:
-    """``w + flag`` (carry-in), modulo the word."""
-    c = flag
-    out = []
-    for x in w.b:
-        s, c = alu.add(x, k(0), c)
-        out.append(s)
-    return W.Word(out, w.signed)
-
-
-def _or_flag_bit(w: W.Word, flag: np.ndarray, j: int, k: W.Consts) -> W.Word:
-    """Set bit j of ``w`` where ``flag``."""
-    b = list(w.b)
-    b[j // 8] = alu.or_(b[j // 8], alu.select(flag, k(1 << (j % 8)), k(0)))
-    return W.Word(b, w.signed)
-
-
-def _low_nonzero(w: W.Word, nbits: int, k: W.Consts) -> np.ndarray:
-    """Flag: the low ``nbits`` bits of ``w`` are not all zero."""
-    q, r = divmod(nbits, 8)
-    parts = list(w.b[:q])
-    if r:
-        parts.append(alu.and_(w.b[q], k((1 << r) - 1)))
-    return W.nonzero(W.Word(parts, False), k)
-
-
-def _shr_sticky(w: W.Word, amt: np.ndarray, max_amt: int, k: W.Consts):
-    """Logical ``w >> amt`` for a per-lane byte ``0 <= amt <= max_amt``, by
-    masked power-of-two steps; returns (word, sticky flag of the bits lost)."""
-    n = w.nbytes
-    sticky = alu.flag_const(0, w.lanes)
-    j = 0
-    while (1 << j) <= max_amt:
-        s = 1 << j
-        f = _bit(amt, j, k)
-        lost = _low_nonzero(w, min(s, 8 * n), k)
-        sticky = alu.flag_or(sticky, alu.flag_and(f, lost))
-        w = W.select(f, W.shr(W.Word(w.b, False), s, n, k), w, n, k)
-        j += 1
-    return W.Word(w.b, False), sticky
-
-
-def _normalise(w: W.Word, e: W.Word, k: W.Consts, max_lz: int):
-    """Shift ``w`` left until its top bit is set (at most ``max_lz`` places,
-    masked steps) and subtract the shift from the signed word ``e``."""
-    n = w.nbytes
-    steps = []
-    s = 1
-    while s <= max_lz:
-        steps.append(s)
-        s <<= 1
-    for s in reversed(steps):
-        q, r = divmod(s, 8)
-        top = list(w.b[n - q:]) if q else []
-        if r:
-            top.append(alu.and_(w.b[n - 1 - q], k((0xFF << (8 - r)) & 0xFF)))
-        f = _is_zero(W.Word(top, False), k)
-        w = W.select(f, W.shl(w, s, n, k), w, n, k)
-        e = W.select(f, W.sub(e, W.const_word(s, e.nbytes, k), e.nbytes, k), e, e.nbytes, k)
-    return W.Word(w.b, False), e
-
-
-def _increment_flag(lsb, rnd, stk, sf, mode, lanes):
-    if mode == "zero":
-        return alu.flag_const(0, lanes)
-    if mode == "half_away":
-        return rnd
-    inexact = alu.flag_or(rnd, stk)
-    if mode == "down":
-        return alu.flag_and(inexact, sf)
-    if mode == "up":
-        return alu.flag_and(inexact, alu.flag_not(sf))
-    if mode == "half_even":
-        return alu.flag_and(rnd, alu.flag_or(stk, lsb))
-    return alu.flag_and(rnd, alu.flag_or(stk, alu.flag_not(sf)))       # half_up
-
-
-def _round_word(T: W.Word, extra_sticky, sf, mode, nbytes, k):
-    """``T`` holds the magnitude times 4 (bit 1: round bit, bit 0: sticky);
-    return it rounded to an integer in ``mode`` (``sf``: the value's sign) as
-    ``nbytes`` bytes."""
-    lsb = _word_bit(T, 2, k)
-    rnd = _word_bit(T, 1, k)
-    stk = _word_bit(T, 0, k)
-    if extra_sticky is not None:
-        stk = alu.flag_or(stk, extra_sticky)
-    inc = _increment_flag(lsb, rnd, stk, sf, mode, T.lanes)
-    return _add_flag(W.shr(W.Word(T.b, False), 2, nbytes, k), inc, k)
-
-
-def _to_inf_flag(sf, mode, lanes):
-    if mode in NEAREST:
-        return alu.flag_const(1, lanes)
-    if mode == "up":
-        return alu.flag_not(sf)
-    if mode == "down":
-        return sf
-    return alu.flag_const(0, lanes)
-
-
-def _pack(sf, eb: W.Word, Mn: W.Word, fmt: FloatFormat, mode: str, ftz: bool, k: W.Consts):
-    """Encoding of ``(-1)**sf * 0.Mn * 2**(eb - bias + 1)`` rounded in ``mode``:
-    ``Mn`` an unsigned word with its top bit set (nonzero values), ``eb`` a
-    2-byte signed biased exponent of that top bit (any value).  Subnormal
-    results are denormalised with a sticky shift (``ftz``: flushed instead);
-    overflow gives inf or the largest finite number by mode."""
-    p, m, nf = fmt.precision, fmt.man_bits, fmt.nbytes
-    pad = max(0, (p + 2 - 8 * Mn.nbytes + 7) // 8)
-    Mn = W.Word([k(0)] * pad + list(Mn.b), False)
-    B = Mn.nbytes
-    lanes = Mn.lanes
-    lt1 = _slt(eb, 1, k)
-    extra = None
-    if not ftz:
-        # d = clamp(1 - eb, 0, p + 2): the denormalising shift
-        d = W.sub(W.const_word(1, 2, k), eb, 2, k)
-        big = alu.flag_not(_slt(d, p + 3, k))
-        amt = alu.select(big, k(p + 2), d.b[0])
-        amt = alu.select(lt1, amt, k(0))
-        Mn, extra = _shr_sticky(Mn, amt, p + 2, k)
-    # constant shift to p significand bits + round + sticky bits
-    c = 8 * B - p - 2
-    lost = _low_nonzero(Mn, c, k) if c > 0 else None
-    if lost is not None:
-        extra = lost if extra is None else alu.flag_or(extra, lost)
-    T = W.shr(Mn, c, (p + 2 + 7) // 8 + 1, k) if c > 0 else Mn
-    rounded = _round_word(T, extra, sf, mode, nf, k)                    # <= 2**p
-    # biased exponent field base: clamp(eb, 1, exp_mask) (ftz: no lower clamp)
-    e = eb
-    if not ftz:
-        e = W.select(lt1, W.const_word(1, 2, k), e, 2, k)
-    e_over = alu.flag_not(_slt(e, fmt.exp_mask, k))
-    e = W.select(e_over, W.const_word(fmt.exp_mask, 2, k), e, 2, k)
-    base = W.shl(W.sub(e, W.const_word(1, 2, k), 2, k), m, nf, k)
-    enc = W.add(base, rounded, nf, k, signed=False)
-    over = alu.flag_not(_ult(enc, W.const_word(fmt.inf_bits, nf, k), k))
-    lim = W.select(_to_inf_flag(sf, mode, lanes), W.const_word(fmt.inf_bits, nf, k),
-                   W.const_word(fmt.max_bits, nf, k), nf, k)
-    enc = W.select(over, lim, enc, nf, k)
-    if ftz:
-        carry = _word_bit(rounded, p, k)
-        eq0 = _is_zero(eb, k)
-        tiny = alu.flag_and(lt1, alu.flag_not(alu.flag_and(eq0, carry)))
-        enc = W.select(tiny, W.const_word(0, nf, k), enc, nf, k)
-    return _or_flag_bit(W.Word(enc.b, False), sf, fmt.width - 1, k)
-
-
-def _unpack(bits: np.ndarray, fmt: FloatFormat, ftz: bool, k: W.Consts):
-    """(sign flag, ef word (2 bytes, unsigned), significand word with the hidden
-    bit, zero flag, inf flag, nan flag) of encodings in pixel memory."""
-    m, nf = fmt.man_bits, fmt.nbytes
-    X = W.load(bits.astype(U64), nf, False)
-    sf = _word_bit(X, fmt.width - 1, k)
-    ef = _and_const(W.shr(X, m, 2, k), fmt.exp_mask, k)
-    frac = _and_const(X, (1 << m) - 1, k)
-    ef0 = _is_zero(ef, k)
-    if ftz:
-        frac = W.select(ef0, W.const_word(0, nf, k), frac, nf, k)
-    fz = _is_zero(frac, k)
-    allones = alu.flag_not(_ult(ef, W.const_word(fmt.exp_mask, 2, k), k))
-    nan = alu.flag_and(allones, alu.flag_not(fz))
-    inf = alu.flag_and(allones, fz)
-    zero = alu.flag_and(ef0, fz)
-    sig = _or_flag_bit(frac, alu.flag_not(ef0), m, k)
-    return X, sf, ef, ef0, sig, zero, inf, nan
-
-
-def _normalised(fmt, ef, ef0, sig, ftz, k):
-    """(Mn, eb): the significand at the top of ``ceil(p/8)`` bytes and the
-    biased exponent of its top bit (below 1 for subnormals)."""
-    p = fmt.precision
-    B = (p + 7) // 8
-    Mn = W.shl(W.Word(sig.b, False), 8 * B - p, B, k)
-    eb = W.select(ef0, W.const_word(1, 2, k), W.Word(ef.b, True), 2, k)
-    if not ftz:
-        Mn, eb = _normalise(Mn, eb, k, p - 1)
-    return Mn, eb
-
-
-def _mc_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
-    k = W.Consts(len(bits))
-    p, size = src.precision, out.size
-    X, sf, ef, ef0, sig, zero, inf, nan = _unpack(bits, src, ftz, k)
-    ef1 = W.select(ef0, W.const_word(1, 2, k), W.Word(ef.b, True), 2, k)
-    # value*4 = sig * 2**(t+2), t = ef1 - bias - m + exp; X0 = sig << (size+2),
-    # so shift X0 right by r = size - t, clamped to [0, size + p + 2]
-    Lsh = size + 2
-    C = size - (out.exp - src.bias - src.man_bits)
-    C = max(min(C, 1 << 14), -(1 << 14))
-    r = W.sub(W.const_word(C, 2, k), ef1, 2, k)
-    rmax = size + p + 2
-    rneg = _slt(r, 0, k)
-    rbig = alu.flag_not(_slt(r, rmax + 1, k))
-    amt = alu.select(rbig, k(rmax), r.b[0])
-    amt = alu.select(rneg, k(0), amt)
-    NB = (Lsh + p + 7) // 8
-    X0 = W.shl(W.Word(sig.b, False), Lsh, NB, k)
-    T, sticky = _shr_sticky(X0, amt, rmax, k)
-    NQ = (p + size + 1 + 7) // 8
-    mag = _round_word(T, sticky, sf, mode, NQ, k)
-    no = out.nbytes
-    raw = W.cond_neg(mag, sf, max(no, 1), k)
-    rb = list(raw.b[:no])
-    rr = size % 8
-    if rr:
-        top = rb[-1]
-        if out.signed:
-            x = alu.funnel(top, k(0), rr)
-            rb[-1] = alu.funnel(alu.sign(x), x, 8 - rr)
-        else:
-            rb[-1] = alu.and_(top, k((1 << rr) - 1))
-    raw = W.Word(rb, out.signed)
-    sat = W.select(sf, W.const_word(out.min_raw, no, k), W.const_word(out.max_raw, no, k), no, k)
-    if overflow == "saturate":
-        lim = W.select(sf, W.const_word(-out.min_raw, NQ, k, False),
-                       W.const_word(out.max_raw, NQ, k, False), NQ, k)
-        raw = W.select(_ult(lim, mag, k), sat, raw, no, k)
-    raw = W.select(inf, sat, raw, no, k)
-    raw = W.select(nan, W.const_word(0, no, k), raw, no, k)
-    return W.value(W.Word(raw.b, out.signed)).astype(_fixed_raw_dtype(out))
-
-
-def _mc_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
-    k = W.Consts(len(raw))
-    n = src.nbytes
-    w = W.load(raw, n, src.signed)
-    if src.signed:
-        sf = W.negative(w)
-        mag = W.cond_neg(w, sf, n, k)
-    else:
-        sf = alu.flag_const(0, len(raw))
-        mag = w
-    mag = W.Word(mag.b, False)
-    zero = _is_zero(mag, k)
-    C = 8 * n - 1 - src.exp + dst.bias
-    C = max(min(C, 1 << 14), -(1 << 14))
-    Mn, eb = _normalise(mag, W.const_word(C, 2, k), k, 8 * n - 1)
-    enc = _pack(sf, eb, Mn, dst, mode, ftz, k)
-    enc = W.select(zero, W.const_word(0, dst.nbytes, k), enc, dst.nbytes, k)
-    return W.value(W.Word(enc.b, False)).astype(U64)
-
-
-def _special_result(X, enc, zero, inf, nan, sf, fmt, ftz, k):
-    nf = fmt.nbytes
-    keep = X
-    if ftz:      # a flushed subnormal reads as a signed zero
-        keep = W.select(zero, _or_flag_bit(W.const_word(0, nf, k), sf, fmt.width - 1, k), X, nf, k)
-    enc = W.select(alu.flag_or(zero, inf), keep, enc, nf, k)
-    qn = _or_flag_bit(X, alu.flag_const(1, X.lanes), fmt.man_bits - 1, k)
-    return W.select(nan, qn, enc, nf, k)
-
-
-def _mc_ldexp(bits, n, nfmt: FixedFormat, fmt: FloatFormat, mode, ftz):
-    k = W.Consts(len(bits))
-    X, sf, ef, ef0, sig, zero, inf, nan = _unpack(bits, fmt, ftz, k)
-    Mn, eb = _normalised(fmt, ef, ef0, sig, ftz, k)
-    nw = W.extend(W.load(n, nfmt.nbytes, nfmt.signed), 2, k)
-    eb = W.add(eb, nw, 2, k)
-    enc = _pack(sf, eb, Mn, fmt, mode, ftz, k)
-    enc = _special_result(X, enc, zero, inf, nan, sf, fmt, ftz, k)
-    return W.value(W.Word(enc.b, False)).astype(U64)
-
-
-def _mc_frexp(bits, fmt: FloatFormat, mode, ftz):
-    k = W.Consts(len(bits))
-    nf, p, m = fmt.nbytes, fmt.precision, fmt.man_bits
-    X, sf, ef, ef0, sig, zero, inf, nan = _unpack(bits, fmt, ftz, k)
-    Mn, eb = _normalised(fmt, ef, ef0, sig, ftz, k)
-    if fmt.bias >= 2:        # 0.5 is normal: exponent field bias - 1, no rounding
-        s = W.shr(Mn, 8 * Mn.nbytes - p, nf, k)                # p bits, hidden bit set
-        enc = W.add(s, W.const_word((fmt.bias - 2) << m, nf, k), nf, k, signed=False)
-        enc = _or_flag_bit(W.Word(enc.b, False), sf, fmt.width - 1, k)
-    else:
-        enc = _pack(sf, W.const_word(fmt.bias - 1, 2, k), Mn, fmt, mode, ftz, k)
-    enc = _special_result(X, enc, zero, inf, nan, sf, fmt, ftz, k)
-    e = W.sub(eb, W.const_word(fmt.bias - 1, 2, k), 2, k)
-    special = alu.flag_or(alu.flag_or(zero, inf), nan)
-    e = W.select(special, W.const_word(0, 2, k), e, 2, k)
-    return (W.value(W.Word(enc.b, False)).astype(U64),
-            W.value(W.Word(e.b, True)).astype(I64))
-
-
-# =============================================================================
 # public operations
 # =============================================================================
 def to_fixed(x: Float, fmt: FixedFormat, rounding: str = "zero",
-             overflow: str = "wrap") -> Fixed:
+             overflow: str = "wrap", seed: int | None = None) -> Fixed:
     """``x`` as ``fmt`` (see the module docstring)."""
     if not isinstance(x, Float):
         raise TypeError(f"to_fixed needs a Float, got {type(x).__name__}")
     if not isinstance(fmt, FixedFormat):
         raise TypeError(f"to_fixed: fmt must be a FixedFormat, got {type(fmt).__name__}")
-    mode, ov = check_rounding(rounding), check_overflow(overflow)
+    mode, ov = op_rounding(rounding, seed), check_overflow(overflow)
     src, ftz = x.fmt, ftz_enabled()
     flat = x.bits.reshape(-1)
     out = dispatch("float.to_fixed", (src, fmt, mode, ov, ftz),
-                   lambda a: _mc_to_fixed(a, src, fmt, mode, ov, ftz),
+                   lambda a: _mc.to_fixed(a, src, fmt, mode, ov, ftz),
                    lambda a: _fast_to_fixed(a, src, fmt, mode, ov, ftz),
                    (flat,), lambda: (np.zeros(1, U64),))
     return Fixed(np.asarray(out).astype(_fixed_raw_dtype(fmt), copy=False).reshape(x.shape), fmt,
                  _trusted=True)
 
 
-def from_fixed(x: Fixed, fmt: FloatFormat = FLOAT32, rounding: str | None = None) -> Float:
+def from_fixed(x: Fixed, fmt: FloatFormat = FLOAT32, rounding: str | None = None,
+               seed: int | None = None) -> Float:
     """The value of ``x`` rounded to ``fmt`` (see the module docstring)."""
     if not isinstance(x, Fixed):
         raise TypeError(f"from_fixed needs a Fixed, got {type(x).__name__}")
     if not isinstance(fmt, FloatFormat):
         raise TypeError(f"from_fixed: fmt must be a FloatFormat, got {type(fmt).__name__}")
-    mode = check_rounding(rounding or current_rounding())
+    mode = op_rounding(rounding, seed)
     src, ftz = x.fmt, ftz_enabled()
     flat = x.raw.reshape(-1)
     dt = flat.dtype
     out = dispatch("float.from_fixed", (src, fmt, mode, ftz),
-                   lambda a: _mc_from_fixed(a, src, fmt, mode, ftz),
+                   lambda a: _mc.from_fixed(a, src, fmt, mode, ftz),
                    lambda a: _fast_from_fixed(a, src, fmt, mode, ftz),
                    (flat,), lambda: (np.zeros(1, dt),))
     return Float(np.asarray(out).reshape(x.shape), fmt)
@@ -828,13 +534,13 @@ def ldexp(x: Float, n) -> Float:
     if not isinstance(x, Float):
         raise TypeError(f"ldexp needs a Float, got {type(x).__name__}")
     nfx = _exponent_operand(n)
-    fmt, mode, ftz, nf = x.fmt, current_rounding(), ftz_enabled(), nfx.fmt
+    fmt, mode, ftz, nf = x.fmt, op_rounding(), ftz_enabled(), nfx.fmt
     shape = np.broadcast_shapes(x.shape, nfx.shape)
     a = np.broadcast_to(x.bits, shape).reshape(-1)
     b = np.broadcast_to(nfx.raw, shape).reshape(-1)
     dt = b.dtype
     out = dispatch("float.ldexp", (fmt, nf, mode, ftz),
-                   lambda p, q: _mc_ldexp(p, q, nf, fmt, mode, ftz),
+                   lambda p, q: _mc.ldexp(p, q, nf, fmt, mode, ftz),
                    lambda p, q: _fast_ldexp(p, q, fmt, mode, ftz),
                    (a, b), lambda: (np.zeros(1, U64), np.zeros(1, dt)))
     return Float(np.asarray(out).reshape(shape), fmt)
@@ -844,10 +550,10 @@ def frexp(x: Float):
     """``(m, e)`` with ``x == m * 2**e``, ``0.5 <= |m| < 1`` (module docstring)."""
     if not isinstance(x, Float):
         raise TypeError(f"frexp needs a Float, got {type(x).__name__}")
-    fmt, mode, ftz = x.fmt, current_rounding(), ftz_enabled()
+    fmt, mode, ftz = x.fmt, op_rounding(), ftz_enabled()
     flat = x.bits.reshape(-1)
     m, e = dispatch("float.frexp", (fmt, mode, ftz),
-                    lambda a: _mc_frexp(a, fmt, mode, ftz),
+                    lambda a: _mc.frexp(a, fmt, mode, ftz),
                     lambda a: _fast_frexp(a, fmt, mode, ftz),
                     (flat,), lambda: (np.zeros(1, U64),))
     return (Float(np.asarray(m).reshape(x.shape), fmt),

@@ -13,17 +13,18 @@ from __future__ import annotations
 
 from . import ast
 from . import widths
-from .builtins import BUILTINS, Builtin, Overload
+from .builtins import BUILTINS, RENDERMAN_BUILTINS, UNAVAILABLE, Builtin, Overload
+from .check_builtins import MATRIX_FUNCTIONS, BuiltinRules
 from .diagnostics import Note
 from .source import Span
-from .symbols import (CONSTANTS, ERROR_T, FUNCTION_GLOBALS, GLOBALS_BY_KIND, LIGHT_GLOBALS,
-                      SURFACE_GLOBALS, BodyContext, FunctionSignature, GlobalUse, Symbol,
+from .symbols import (CONSTANTS, ERROR_T, FUNCTION_GLOBALS, GLOBALS_BY_KIND, BodyContext,
+                      FunctionSignature, GlobalUse, Symbol,
                       describe_varying_symbol, is_error, literal_value)
-from .types import (BOOL_T, FLOAT, FLOAT_T, RENDERMAN_TYPES, STRING_T, VECTOR_T, FixedFormat, Type,
-                    format_number, in_range, max_value, min_value)
+from .types import (BOOL_T, FLOAT, FLOAT_T, MATRIX_T, RENDERMAN_TYPES, STRING_T, VECTOR_T, VOID_T,
+                    FixedFormat, Type, format_number, in_range, max_value, min_value)
 
 
-class ExpressionChecker:
+class ExpressionChecker(BuiltinRules):
     # ------------------------------------------------------------------
     # assignability
     def check_assignable(self, value: ast.Expr, target: Type, span: Span, what: str) -> bool:
@@ -53,8 +54,8 @@ class ExpressionChecker:
                 and {source.attribute, target.attribute} != {"transform_as_vector", "transform_as_normal"}:
             # vector <-> normal is allowed silently, as in RenderMan; points and
             # texture coordinates mixed with directions deserve a warning.
-            self.sink.warning(f"a {source.attribute} value is used as {what}, which is {target.attribute}; "
-                              f"it will be transformed as {target.attribute.replace('transform_as_', 'a ')}",
+            self.sink.warning(f"a {source.friendly()} value is used as {what}, which is a "
+                              f"{target.friendly()}; it will be transformed as a {target.friendly()}",
                               span)
         if target.is_fixed:
             self.check_fixed_constants(value, target.base)
@@ -69,7 +70,7 @@ class ExpressionChecker:
                                 f"{format_number(max_value(fmt))})",
                                 value.span)
             return
-        if isinstance(value, ast.ArrayLit):
+        if isinstance(value, (ast.ArrayLit, ast.Tuple)):
             for element in value.elements:
                 self.check_fixed_constants(element, fmt)
         elif isinstance(value, ast.Constructor):
@@ -125,7 +126,11 @@ class ExpressionChecker:
             if symbol is None:
                 return ERROR_T
         expr.symbol = symbol
-        if as_target:
+        if symbol.kind == "global" and not self.global_in_scope(symbol, expr, ctx, as_target):
+            return ERROR_T
+        if as_target and getattr(expr, "no_effect", False):
+            pass
+        elif as_target:
             if not symbol.writable:
                 if symbol.kind == "global":
                     self.sink.error(f"cannot assign to '{symbol.name}': it is a read-only standard parameter",
@@ -167,19 +172,16 @@ class ExpressionChecker:
         table = GLOBALS_BY_KIND[ctx.kind]
         std = table.get(name)
         if std is None:
-            other = SURFACE_GLOBALS.get(name) or LIGHT_GLOBALS.get(name)
+            other = FUNCTION_GLOBALS.get(name)
             if other is not None:
-                self.sink.error(f"'{name}' is not available in {ctx.kind} shaders", expr.span)
+                have = [k for k, table in GLOBALS_BY_KIND.items() if k and name in table]
+                self.sink.error(f"'{name}' is not available in {ctx.kind} shaders (it is a standard "
+                                f"parameter of {', '.join(have)} shaders)", expr.span
+                                ).missing_global = name
             elif name in self.functions or name in BUILTINS:
                 self.sink.error(f"'{name}' is a function; call it as {name}(...)", expr.span)
             else:
                 self.sink.error(f"undefined name '{name}'", expr.span)
-            return None
-        if std.only_inside and ctx.kind is not None and std.only_inside not in ctx.inside \
-                and not (std.only_inside == "illuminance" and ctx.kind is None):
-            where = "an illuminance statement" if std.only_inside == "illuminance" else \
-                "an illuminate or solar statement"
-            self.sink.error(f"'{name}' is only defined inside {where}", expr.span)
             return None
         writable = std.writable
         if ctx.kind is None and name in ("Cl", "Ol"):
@@ -189,6 +191,23 @@ class ExpressionChecker:
         # Standard parameters are shared: cache in the outermost scope.
         ctx.scopes[0][name] = symbol
         return symbol
+
+    def global_in_scope(self, symbol: Symbol, expr: ast.Name, ctx: BodyContext, as_target: bool) -> bool:
+        """L, Cl and Ol exist only inside illuminance (surfaces) or illuminate /
+        solar (lights): False (reported) elsewhere.  A light may set L outside
+        them; that has no effect (``expr.no_effect``, a warning)."""
+        std = symbol.standard
+        if not std.only_inside or ctx.kind is None or std.only_inside in ctx.inside:
+            return True
+        if as_target and ctx.kind == "light" and symbol.name == "L":
+            self.sink.warning("'L' set outside illuminate or solar has no effect: a light without "
+                              "them is an ambient light, whose L is not used", expr.span)
+            expr.no_effect = True
+            return True
+        where = "an illuminance statement" if std.only_inside == "illuminance" else \
+            "an illuminate or solar statement"
+        self.sink.error(f"'{symbol.name}' is only defined inside {where}", expr.span)
+        return False
 
     def expr_Unary(self, expr: ast.Unary, ctx: BodyContext, expected) -> Type:
         t = self.check_expr(expr.operand, ctx, expected if expr.op != "!" else None)
@@ -291,6 +310,8 @@ class ExpressionChecker:
             if not t.is_numeric:
                 self.sink.error(f"'{op}' needs numbers, not {t.friendly()}", side.span)
                 return ERROR_T
+        if left.is_matrix or right.is_matrix:
+            return self.matrix_arithmetic(op, left_expr, right_expr, span, expr)
         if left.shape and right.shape and left.shape != right.shape:
             self.sink.error(f"'{op}' on arrays of different shapes: {left.friendly()} and {right.friendly()}",
                             span)
@@ -306,6 +327,45 @@ class ExpressionChecker:
                 self.set_width(expr, info)
             return Type(info.format, shape, attribute)
         return Type(FLOAT, shape, attribute)
+
+    def matrix_arithmetic(self, op: str, left_expr, right_expr, span, expr) -> Type:
+        """Matrices: + and - componentwise, and with a scalar * and /
+        componentwise; matrix * matrix is the product, m / n is m times the
+        inverse of n, x / m is x times the inverse of m (``expr.matrix_op``,
+        host operations: both operands uniform)."""
+        left, right = left_expr.type, right_expr.type
+        both = left.is_matrix and right.is_matrix
+        scalar_side = (not left.shape) or (not right.shape)
+        matrix_op = None
+        if op in "+-" and both:
+            pass
+        elif op in "*/" and scalar_side and left.is_matrix:
+            pass
+        elif op == "*" and scalar_side and right.is_matrix:
+            pass
+        elif op == "*" and both:
+            matrix_op = "matmul"
+        elif op == "/" and both:
+            matrix_op = "matdiv"
+        elif op == "/" and not left.shape and right.is_matrix:
+            matrix_op = "scalar_div_matrix"
+        else:
+            self.sink.error(f"'{op}' between {left.friendly()} and {right.friendly()}: a matrix "
+                            f"takes + and - with a matrix, * and / with a matrix or a number (a "
+                            f"point is moved by transform(m, p))", span)
+            return ERROR_T
+        if matrix_op is not None:
+            if expr is None:
+                self.sink.error(f"'{op}=' on matrices: write m = m {op} n", span)
+                return ERROR_T
+            for side in (left_expr, right_expr):
+                if side.uniform is False:
+                    self.sink.error(f"a matrix product or inverse runs on the host, which computes "
+                                    f"uniform matrices only; this operand is varying", side.span,
+                                    list(side.varying_origin or ()))
+                    return ERROR_T
+            expr.matrix_op = matrix_op
+        return MATRIX_T
 
     def expr_Conditional(self, expr: ast.Conditional, ctx: BodyContext, expected) -> Type:
         self.check_condition(expr.condition, ctx, "'?:'")
@@ -350,6 +410,33 @@ class ExpressionChecker:
                                 f"(0 to {base.shape[0] - 1})", expr.index.span)
         return base.element()
 
+    def expr_Tuple(self, expr: ast.Tuple, ctx: BodyContext, expected) -> Type:
+        """``(a, b, c)``: numbers that take the type the context expects (a
+        color, point, vector, normal, float[3], a matrix for 16); without a
+        context a triple is a plain float[3] (arithmetic gives it the other
+        operand's type)."""
+        n = len(expr.elements)
+        fits = expected is not None and not is_error(expected) and expected.shape == (n,)
+        element = expected.scalar() if fits else None
+        types = [self.check_expr(e, ctx, element) for e in expr.elements]
+        self.set_uniformity(expr, expr.elements)
+        if any(is_error(t) for t in types):
+            return ERROR_T
+        for e, t in zip(expr.elements, types):
+            if not (t.is_numeric and not t.shape):
+                self.sink.error(f"each value of a parenthesised list must be a number, not "
+                                f"{t.friendly()}", e.span)
+                return ERROR_T
+        if fits and expected.is_numeric:
+            return Type(expected.base, (n,), expected.attribute, spelled=expected.spelled)
+        if n == 3:
+            return Type(FLOAT, (3,))
+        if n == 16:
+            return MATRIX_T
+        self.sink.error(f"a parenthesised list of {n} values needs a type here: write color(...), "
+                        f"point(...), vector(...) or an array literal {{...}}", expr.span)
+        return ERROR_T
+
     def expr_ArrayLit(self, expr: ast.ArrayLit, ctx: BodyContext, expected) -> Type:
         element_expected = expected.element() if expected is not None and expected.shape else None
         types = [self.check_expr(e, ctx, element_expected) for e in expr.elements]
@@ -388,7 +475,7 @@ class ExpressionChecker:
         self.check_space(expr, target)
         if len(types) == 1:
             self.check_assignable(expr.args[0], target, expr.args[0].span, f"a {target.friendly()}")
-            return target
+            return self.in_color_space(expr, target, ctx)
         if target.shape and len(types) == target.shape[0] and len(target.shape) == 1:
             for arg, t in zip(expr.args, types):
                 if not (t.is_numeric and not t.shape):
@@ -397,7 +484,7 @@ class ExpressionChecker:
                     return ERROR_T
                 if target.is_fixed:
                     self.check_fixed_constants(arg, target.base)
-            return target
+            return self.in_color_space(expr, target, ctx)
         expected_count = f"1 or {target.shape[0]}" if target.shape else "1"
         self.sink.error(f"{target.friendly()}(...) takes {expected_count} value(s), not {len(types)}", expr.span)
         return ERROR_T
@@ -415,12 +502,26 @@ class ExpressionChecker:
             return ERROR_T
         self.check_space(expr, target)
         self.check_assignable(expr.operand, target, expr.operand.span, f"a {target.friendly()}")
-        return target
+        return self.in_color_space(expr, target, ctx)
+
+    def in_color_space(self, expr, target: Type, ctx: BodyContext) -> Type:
+        """A colour written in another space (``color "hsv" (h, s, v)``) is
+        converted to rgb (check_builtins.color_space_call); others are as they are."""
+        if expr.space is None or expr.space == "rgb" or target.friendly() != "color":
+            return target
+        if isinstance(expr, ast.Constructor):
+            plain = ast.Constructor(expr.span, expr.typespec, None, expr.args)
+        else:
+            plain = ast.Cast(expr.span, expr.typespec, None, expr.operand)
+        uniform, origin = expr.uniform, expr.varying_origin
+        result = self.color_space_call(expr, expr.space, plain, ctx)
+        expr.uniform, expr.varying_origin = uniform, origin
+        return result
 
     # ------------------------------------------------------------------
     # calls
     def expr_Call(self, expr: ast.Call, ctx: BodyContext, expected) -> Type:
-        signature = self.functions.get(expr.name)
+        signature = self.functions.get(expr.name)     # a user's function wins over a SHADOWABLE built-in
         if signature is not None:
             return self.check_user_call(expr, signature, ctx)
         builtin = BUILTINS.get(expr.name)
@@ -428,8 +529,13 @@ class ExpressionChecker:
             for arg in expr.args:
                 self.check_expr(arg, ctx, None)
             self.set_uniformity(expr, expr.args)
-            if self.lookup(expr.name, ctx) is not None:
+            if expr.name in UNAVAILABLE:
+                self.sink.error(UNAVAILABLE[expr.name], expr.name_span).refusal = expr.name
+            elif self.lookup(expr.name, ctx) is not None:
                 self.sink.error(f"'{expr.name}' is a variable, not a function", expr.name_span)
+            elif expr.name in RENDERMAN_BUILTINS:
+                self.sink.error(f"'{expr.name}' is a RenderMan built-in function that pfman does not "
+                                f"provide", expr.name_span)
             else:
                 self.sink.error(f"undefined function '{expr.name}'; declare external functions with "
                                 f"'extern'", expr.name_span)
@@ -515,6 +621,8 @@ class ExpressionChecker:
             use.written = True
 
     def check_builtin_call(self, expr: ast.Call, builtin: Builtin, ctx: BodyContext, expected) -> Type:
+        if builtin.special or builtin.prelude:
+            return self.special_call(expr, builtin, ctx, expected)
         expr.callee = builtin
         types = [self.check_expr(arg, ctx, None) for arg in expr.args]
         extra = None
@@ -523,7 +631,7 @@ class ExpressionChecker:
         self.set_uniformity(expr, expr.args, extra)
         implicit = builtin.implicit_globals
         if builtin.surface_only:
-            if ctx.kind == "light":
+            if ctx.kind not in ("surface", None):
                 self.sink.error(f"'{builtin.name}' sums over the lights and is only available in surface "
                                 f"shaders", expr.name_span)
                 implicit = ()
@@ -537,6 +645,12 @@ class ExpressionChecker:
         for overload in builtin.overloads:
             result = self.match_overload(expr, builtin, overload, types, expected)
             if result is not None:
+                if builtin.name in MATRIX_FUNCTIONS and expr.uniform is False:
+                    self.sink.error(f"'{builtin.name}' runs on the host, which computes uniform "
+                                    f"matrices only; this argument is varying",
+                                    next(a.span for a in expr.args if a.uniform is False),
+                                    list(expr.varying_origin or ()))
+                    return ERROR_T
                 return result
         shown = ", ".join(t.friendly() for t in types)
         self.sink.error(f"no version of '{builtin.name}' takes ({shown}); it takes "
@@ -565,6 +679,9 @@ class ExpressionChecker:
             elif kind == "string":
                 if not t.is_string:
                     return None
+            elif kind == "matrix":
+                if not t.is_matrix:
+                    return None
         shape = ()
         for i in generic:
             if types[i].shape:
@@ -582,8 +699,12 @@ class ExpressionChecker:
             return Type(FLOAT, types[0].shape, types[0].attribute, True)
         if result == "context":
             if expected is not None and not is_error(expected) and expected.is_triple:
-                return Type(FLOAT, (3,), expected.attribute)
+                return Type(FLOAT, (3,), expected.attribute, spelled=expected.spelled)
             return FLOAT_T
+        if result == "void":
+            return VOID_T
+        if result == "string":
+            return STRING_T
         attribute = next((types[i].attribute for i in generic if types[i].attribute), None)
         if result == "same" and builtin.keeps_fixed and generic and all(types[i].is_fixed or
                                                                         literal_value(expr.args[i]) is not None

@@ -38,7 +38,8 @@ Uniform/varying rule (RenderMan's defaults, plus inference for locals):
 from __future__ import annotations
 
 from . import ast
-from .builtins import BUILTINS
+from .builtins import BUILTINS, SHADOWABLE, unavailable_reason
+from .prelude import PREFIX as PRELUDE_PREFIX
 from .check_expressions import ExpressionChecker
 from .diagnostics import DiagnosticSink, Note
 from .source import Span
@@ -97,6 +98,11 @@ class Checker(ExpressionChecker):
             self.sink.error(f"transformation attributes do not apply to '{spec.base}'", spec.span)
             return ERROR_T
         shape = t.shape
+        if array_size == ast.UNSIZED:
+            array_size = None
+            self.sink.error("an array parameter of a function needs a size: write float a[3] (pfman "
+                            "inlines functions and sizes every array at compile time)", spec.span)
+            return ERROR_T
         if array_size is not None:
             if spec.base == "void":
                 self.sink.error("'void' cannot be an array", spec.span)
@@ -110,47 +116,55 @@ class Checker(ExpressionChecker):
 
     def collect_signatures(self) -> None:
         for item in self.program.items:
-            if not isinstance(item, (ast.FunctionDef, ast.ExternDecl)):
-                continue
-            if item.name in BUILTINS:
-                self.sink.error(f"'{item.name}' is a built-in function and cannot be redefined", item.name_span)
-                continue
-            if item.name in self.functions:
-                previous = self.functions[item.name].node
-                self.sink.error(f"function '{item.name}' is already defined", item.name_span,
-                                [Note("previous definition is here", previous.name_span)])
-                continue
-            return_type = self.resolve_typespec(item.return_type, allow_void=True)
-            params = []
-            for param in item.params:
-                ptype = self.resolve_typespec(param.typespec, param.array_size)
-                if ptype.is_void:
-                    ptype = ERROR_T
-                params.append((param.name, ptype, param.typespec.detail, param.typespec.output))
-                if param.default is not None:
-                    self.sink.error("function parameters cannot have default values", param.default.span)
-            signature = FunctionSignature(item.name, "extern" if isinstance(item, ast.ExternDecl) else "function",
-                                          return_type, item.return_type.detail == "varying", params, item)
-            item.signature = signature
-            self.functions[item.name] = signature
+            if isinstance(item, (ast.FunctionDef, ast.ExternDecl)):
+                self.add_signature(item)
+
+    def add_signature(self, item) -> None:
+        """Record the signature of a function or extern declaration."""
+        from_prelude = item.span.source.name.startswith("<pfman prelude")
+        if item.name in SHADOWABLE:
+            pass                      # the file's own definition replaces the built-in
+        elif item.name in BUILTINS or (item.name.startswith(PRELUDE_PREFIX) and not from_prelude):
+            self.sink.error(f"'{item.name}' is a built-in function and cannot be redefined", item.name_span)
+            return
+        if item.name in self.functions:
+            previous = self.functions[item.name].node
+            self.sink.error(f"function '{item.name}' is already defined", item.name_span,
+                            [Note("previous definition is here", previous.name_span)])
+            return
+        return_type = self.resolve_typespec(item.return_type, allow_void=True)
+        params = []
+        for param in item.params:
+            ptype = self.resolve_typespec(param.typespec, param.array_size)
+            if ptype.is_void:
+                ptype = ERROR_T
+            params.append((param.name, ptype, param.typespec.detail, param.typespec.output))
+            if param.default is not None:
+                self.sink.error("function parameters cannot have default values", param.default.span)
+        signature = FunctionSignature(item.name, "extern" if isinstance(item, ast.ExternDecl) else "function",
+                                      return_type, item.return_type.detail == "varying", params, item)
+        item.signature = signature
+        self.functions[item.name] = signature
 
     # ------------------------------------------------------------------
     def check_body(self, owner, kind: str | None) -> None:
         inferred: dict = {}
         varying_loops: set = set()
+        sizes: dict = {}
         for _iteration in range(64):
             trial = DiagnosticSink(max_errors=10 ** 6)
-            ctx = BodyContext(owner, kind, inferred, varying_loops)
+            ctx = BodyContext(owner, kind, inferred, varying_loops, array_sizes=sizes)
             saved, self.sink = self.sink, trial
             try:
                 self._check_owner(owner, ctx)
             finally:
                 self.sink = saved
-            if not ctx.new_varying and not ctx.new_varying_loops:
+            if not ctx.new_varying and not ctx.new_varying_loops and not ctx.new_sizes:
                 break
             inferred.update(ctx.new_varying)
             varying_loops |= ctx.new_varying_loops
-        for diagnostic in trial.diagnostics:
+            sizes.update(ctx.new_sizes)
+        for diagnostic in self.refusals_first(trial.diagnostics):
             if diagnostic.severity == "error":
                 self.sink.error(diagnostic.message, diagnostic.span, diagnostic.notes)
             else:
@@ -161,6 +175,35 @@ class Checker(ExpressionChecker):
             owner.signature.uses_illuminance = ctx.uses_illuminance
             owner.signature.calls = ctx.calls
         owner.calls = ctx.calls
+
+    @staticmethod
+    def refusals_first(diagnostics: list) -> list:
+        """A body that uses a feature PixelFlow cannot run (``refusal`` set on
+        the diagnostic: ray tracing, bake...) reports that, once per feature,
+        and nothing else: its other problems do not matter on PixelFlow.  The
+        standard parameters a shader kind lacks (``missing_global``) are one
+        error at the first, the others named in notes."""
+        refusals, seen = [], set()
+        for d in diagnostics:
+            feature = getattr(d, "refusal", None)
+            if feature is not None and feature not in seen:
+                seen.add(feature)
+                refusals.append(d)
+        if refusals:
+            return refusals
+        out, first, named = [], None, set()
+        for d in diagnostics:
+            name = getattr(d, "missing_global", None)
+            if name is None:
+                out.append(d)
+            elif first is None:
+                first = d
+                named.add(name)
+                out.append(d)
+            elif name not in named:
+                named.add(name)
+                first.notes.append(Note(f"'{name}' is not available either", d.span))
+        return out
 
     def _check_owner(self, owner, ctx: BodyContext) -> None:
         ctx.scopes.append({})
@@ -194,6 +237,13 @@ class Checker(ExpressionChecker):
             self.sink.error(f"function '{owner.name}' must return a {ctx.return_type.friendly()} value",
                             owner.name_span)
         for symbol in ctx.all_locals:
+            if symbol.resizable and symbol.max_count != ctx.array_sizes.get(symbol.decl_key):
+                ctx.new_sizes[symbol.decl_key] = symbol.max_count
+            if symbol.resizable and symbol.max_count == 0:
+                self.sink.error(f"the size of '{symbol.name}[]' must come from an array literal "
+                                f"initialiser or from push(): pfman sizes every array at compile time",
+                                symbol.decl_span)
+        for symbol in ctx.all_locals:
             if symbol.reads == 0 and not is_error(symbol.type):
                 if symbol.writes > 0:
                     self.sink.warning(f"variable '{symbol.name}' is set but never used", symbol.decl_span)
@@ -201,7 +251,8 @@ class Checker(ExpressionChecker):
                     self.sink.warning(f"unused variable '{symbol.name}'", symbol.decl_span)
 
     def declare_shader_param(self, param: ast.Param, ctx: BodyContext, standard: dict) -> None:
-        ptype = self.resolve_typespec(param.typespec, param.array_size)
+        size = self.unsized_length(param.array_size, param.default, param.name, param.name_span)
+        ptype = self.resolve_typespec(param.typespec, size)
         if not is_error(ptype) and ptype.is_void:
             ptype = ERROR_T
         detail = param.typespec.detail
@@ -220,7 +271,9 @@ class Checker(ExpressionChecker):
         else:
             uniform = detail != "varying"
         if param.default is not None:
+            ctx.uniform_target = uniform
             self.check_expr(param.default, ctx, ptype)
+            ctx.uniform_target = False
             self.check_assignable(param.default, ptype, param.default.span, f"parameter '{param.name}'")
             if uniform and param.default.uniform is False:
                 self.sink.error(f"the default value of uniform parameter '{param.name}' is varying",
@@ -231,6 +284,17 @@ class Checker(ExpressionChecker):
         symbol.reads = 1
         param.symbol = symbol
         self.declare(symbol, ctx, param.name_span)
+
+    def unsized_length(self, size, init, name: str, span: Span):
+        """The array size of a declaration; ``a[]`` takes its initialiser's
+        (an array literal's number of elements), else an error."""
+        if size != ast.UNSIZED:
+            return size
+        if isinstance(init, (ast.ArrayLit, ast.Tuple)) and init.elements:
+            return len(init.elements)
+        self.sink.error(f"the size of '{name}[]' must come from an array literal initialiser, such as "
+                        f"{name}[] = {{1, 2, 3}}: pfman sizes every array at compile time", span)
+        return 1
 
     def declare(self, symbol: Symbol, ctx: BodyContext, span: Span) -> None:
         scope = ctx.scopes[-1]
@@ -271,10 +335,24 @@ class Checker(ExpressionChecker):
         if spec.output:
             self.sink.error("'output' applies to parameters, not local variables", spec.span)
         for declarator in stmt.declarators:
-            dtype = self.resolve_typespec(spec, declarator.array_size)
+            key = id(declarator)
+            init_length = None
+            if declarator.array_size == ast.UNSIZED:        # RenderMan's resizable a[]
+                init_length = len(declarator.init.elements) if isinstance(
+                    declarator.init, (ast.ArrayLit, ast.Tuple)) else 0
+                if declarator.init is not None and not init_length:
+                    self.sink.error(f"the size of '{declarator.name}[]' must come from an array "
+                                    f"literal initialiser, such as {declarator.name}[] = {{1, 2, 3}}, "
+                                    f"or from push()", declarator.name_span)
+                size = max(1, ctx.array_sizes.get(key, init_length))
+            else:
+                size = declarator.array_size
+            dtype = self.resolve_typespec(spec, size)
+            init_type = dtype
+            if init_length and not is_error(dtype) and init_length != size:
+                init_type = Type(dtype.base, (init_length,) + dtype.shape[1:], dtype.attribute)
             if not is_error(dtype) and dtype.is_void:
                 dtype = ERROR_T
-            key = id(declarator)
             if spec.detail is not None:
                 uniform = spec.detail == "uniform"
                 detail = spec.detail
@@ -285,9 +363,16 @@ class Checker(ExpressionChecker):
                             decl_key=key)
             if not uniform and detail == "inferred":
                 symbol.varying_notes = ctx.inferred_varying[key]
+            if init_length is not None:
+                symbol.resizable = True
+                symbol.count = symbol.max_count = init_length
+                declarator.resizable_length = init_length
             if declarator.init is not None:
-                self.check_expr(declarator.init, ctx, dtype)
-                self.check_assignable(declarator.init, dtype, declarator.init.span, f"'{declarator.name}'")
+                ctx.uniform_target = spec.detail == "uniform"
+                self.check_expr(declarator.init, ctx, init_type)
+                ctx.uniform_target = False
+                self.check_assignable(declarator.init, init_type, declarator.init.span,
+                                      f"'{declarator.name}'")
             declarator.symbol = symbol
             if declarator.init is not None:
                 self.check_store_uniformity(symbol, declarator.init, declarator.name_span, ctx)
@@ -323,8 +408,11 @@ class Checker(ExpressionChecker):
         target_type = self.check_expr(stmt.target, ctx, None, as_target=True)
         symbol = self.target_symbol(stmt.target)
         if stmt.op == "=":
+            ctx.uniform_target = symbol is not None and symbol.detail == "uniform"
             self.check_expr(stmt.value, ctx, target_type)
-            self.check_assignable(stmt.value, target_type, stmt.value.span, "the assignment target")
+            ctx.uniform_target = False
+            what = f"'{symbol.name}'" if symbol is not None else "the assignment target"
+            self.check_assignable(stmt.value, target_type, stmt.value.span, what)
             value_uniform = stmt.value.uniform
             notes = stmt.value.varying_origin or ()
         else:
@@ -353,7 +441,29 @@ class Checker(ExpressionChecker):
     def stmt_ExprStmt(self, stmt: ast.ExprStmt, ctx: BodyContext) -> None:
         self.check_expr(stmt.expr, ctx, None)
         if not isinstance(stmt.expr, ast.Call):
-            self.sink.warning("this expression has no effect", stmt.expr.span)
+            names = sorted({n.name for n in _names_in(stmt.expr)})
+            what = f" (it reads {', '.join(repr(n) for n in names)} and stores nothing)" if names else ""
+            self.sink.warning(f"this expression has no effect{what}", stmt.expr.span)
+
+    def stmt_ExternVar(self, stmt: ast.ExternVar, ctx: BodyContext) -> None:
+        """``extern type name;``: a use of the standard parameter ``name``."""
+        declared = self.resolve_typespec(stmt.typespec)
+        table = GLOBALS_BY_KIND[ctx.kind]
+        for name, span in zip(stmt.names, stmt.name_spans):
+            std = table.get(name)
+            if std is None:
+                self.sink.error(f"extern variable '{name}' is not a standard parameter"
+                                f"{' of ' + ctx.kind + ' shaders' if ctx.kind else ''}: pfman "
+                                f"functions see the standard parameters (P, N, s, Ci...), not their "
+                                f"callers' variables; pass '{name}' as a parameter", span)
+            elif not is_error(declared) and (declared.shape != std.type.shape
+                                             or declared.attribute != std.type.attribute
+                                             or declared.is_string != std.type.is_string):
+                self.sink.error(f"extern variable '{name}' is declared {declared.friendly()}, but the "
+                                f"standard parameter '{name}' is a {std.type.friendly()}", span)
+
+    def stmt_Unavailable(self, stmt: ast.Unavailable, ctx: BodyContext) -> None:
+        self.sink.error(unavailable_reason(stmt.keyword), stmt.span).refusal = stmt.keyword
 
     def check_condition(self, condition: ast.Expr, ctx: BodyContext, what: str) -> tuple | None:
         t = self.check_expr(condition, ctx, None)
@@ -370,9 +480,11 @@ class Checker(ExpressionChecker):
         stmt.varying_control = notes is not None
         if notes is not None:
             ctx.control.append(notes)
+        ctx.branches += 1
         self.check_scoped(stmt.then_branch, ctx)
         if stmt.else_branch is not None:
             self.check_scoped(stmt.else_branch, ctx)
+        ctx.branches -= 1
         if notes is not None:
             ctx.control.pop()
 
@@ -481,6 +593,10 @@ class Checker(ExpressionChecker):
         if ctx.kind == "light":
             self.sink.error("'illuminance' is only allowed in surface shaders (lights use "
                             "'illuminate' or 'solar')", stmt.span)
+        elif ctx.kind not in ("surface", None):
+            self.sink.error(f"'illuminance' is only allowed in surface shaders: pfman runs the lights "
+                            f"for the surfaces of a region, not for {ctx.kind} shaders", stmt.span)
+            return                                  # its body would only add follow-on errors
         if "illuminance" in ctx.inside:
             self.sink.error("'illuminance' statements cannot be nested", stmt.span)
         ctx.uses_illuminance = True
@@ -505,6 +621,9 @@ class Checker(ExpressionChecker):
                             stmt.span)
         elif ctx.kind is None:
             self.sink.error(f"'{word}' is only allowed in light shaders, not in functions", stmt.span)
+        elif ctx.kind != "light":
+            self.sink.error(f"'{word}' is only allowed in light shaders, not in {ctx.kind} shaders",
+                            stmt.span)
         if "illuminate" in ctx.inside:
             self.sink.error("'illuminate' and 'solar' statements cannot be nested", stmt.span)
 
@@ -569,6 +688,22 @@ class Checker(ExpressionChecker):
                         item.globals_used[gname] = GlobalUse(gname, use.type, use.uniform, use.read,
                                                              use.written, False, use.first_use, callee)
                 pending.extend(c for c, _ in getattr(signature.node, "calls", []))
+
+
+def _names_in(expr) -> list:
+    """The variables an expression reads (for messages)."""
+    out, stack = [], [expr]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, ast.Name):
+            out.append(node)
+        elif isinstance(node, ast.Expr):
+            for value in vars(node).values():
+                if isinstance(value, ast.Expr):
+                    stack.append(value)
+                elif isinstance(value, list):
+                    stack.extend(v for v in value if isinstance(v, ast.Expr))
+    return out
 
 
 def check_program(program: ast.Program, sink: DiagnosticSink) -> None:

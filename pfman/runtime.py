@@ -48,10 +48,11 @@ from fixedfloat import Fixed, Float
 from fixedfloat.costs import CLOCK_HZ, cycles_to_us
 from sim import Region, isa, run as sim_run
 
-from . import codegen
+from . import codegen, stages
 from .ir import Block, Const, Illuminate, sub_blocks, walk_ops
+from .environment import DEFAULT as DEFAULT_ENVIRONMENT
 from .pipeline import compile_file
-from .symbols import LIGHT_GLOBALS, SURFACE_GLOBALS
+from .symbols import FUNCTION_GLOBALS
 
 PS_BYTES = 12          # the surface position handed to the lights (3 x binary32)
 
@@ -113,11 +114,12 @@ class Shader:
 
     # ------------------------------------------------------------ streams
     def streams(self, uniforms=None, ambient: bool = False, base: int = 0,
-                ps_addr: int | None = None, fixed_at: dict | None = None) -> list:
-        """The cached ``[(name, [Instruction])]`` for these uniform values.
+                ps_addr: int | None = None, fixed_at: dict | None = None, env=None) -> list:
+        """The cached ``[(name, [Instruction])]`` for these uniform values in
+        the frame ``env`` (pfman.environment; None: the default frame).
         ``base``, ``ps_addr`` and ``fixed_at`` place a light (pfman.codegen)."""
         values = codegen.uniform_values(self.compiled, uniforms)
-        key = _freeze(values)
+        key = (_freeze(values), env)
         if key != self._key:               # a uniform parameter changed: regenerate
             self._cache.clear()
             self._checked.clear()
@@ -131,7 +133,7 @@ class Shader:
                 gen = codegen.load_generator(self.compiled, base, ps_addr, l_addr, fixed_at,
                                              self.variant)
                 self._generators[where] = gen
-            self._cache[place] = gen(values, bool(ambient))
+            self._cache[place] = gen(values, bool(ambient), env)
             self.generations += 1
         return self._cache[place]
 
@@ -185,7 +187,7 @@ class Shader:
                     continue              # an output, or L/Cl: written by the streams
             store_value(region, at, v.type, data)
         for name in list(inputs):        # standard globals this shader does not read
-            if name in SURFACE_GLOBALS or name in LIGHT_GLOBALS:
+            if name in FUNCTION_GLOBALS:
                 inputs.pop(name)
         if inputs:
             raise KeyError(f"{self.name} has no varying input {', '.join(sorted(inputs))}; it "
@@ -208,13 +210,23 @@ class Shader:
                 out[fname] = load_value(region, at, v.type)
         return out
 
-    def run(self, region, uniforms=None, lights=(), inputs=None, engine=None) -> RunResult:
-        """Shade ``region`` (see module doc)."""
-        if self.kind != "surface":
-            raise TypeError(f"run() shades with a surface; {self.name} is a {self.kind}")
+    def run(self, region, uniforms=None, lights=(), inputs=None, engine=None, env=None) -> RunResult:
+        """Shade ``region`` (see module doc); a displacement, volume or imager
+        runs alone on it (pfman.stages, which also chains them with a surface).
+        ``env``: the frame (pfman.environment: coordinate systems, options;
+        the region's texture memory is added to it)."""
         if engine is not None:
             with ff.engine(engine):
-                return self.run(region, uniforms, lights, inputs)
+                return self.run(region, uniforms, lights, inputs, env=env)
+        if env is not None or region.textures:      # the region's texture memory is known
+            env = (env or DEFAULT_ENVIRONMENT).with_textures(region.textures)
+        if self.kind in stages.ALONE_KINDS and not lights:
+            result = RunResult()
+            stages.run_alone(self, region, uniforms, inputs, result, env)
+            return result
+        if self.kind != "surface":
+            raise TypeError(f"run() shades with a surface, or runs a displacement, volume or imager "
+                            f"alone (no lights); {self.name} is a {self.kind}")
         lights = [(lt, u) if isinstance(lt, Shader) else (Shader(lt), u) for lt, u in lights]
         inputs = dict(inputs or {})
         P = inputs.get("P")
@@ -222,7 +234,7 @@ class Shader:
         result = RunResult()
         items = [part for name, part in self.ir.streams()]
         names = [name for name, part in self.ir.streams()]
-        plain = self.streams(uniforms, False)
+        plain = self.streams(uniforms, False, env=env)
         by_ambient = {False: plain}
         sel = self.fixed_address("L"), self.fixed_address("Cl")
         for k, (name, part) in enumerate(zip(names, items)):
@@ -235,8 +247,8 @@ class Shader:
                 if explicit and light.ambient:
                     continue
                 if light.ambient not in by_ambient:
-                    by_ambient[light.ambient] = self.streams(uniforms, light.ambient)
-                lstreams, extra = self._place_light(light, lu, hw, P, region)
+                    by_ambient[light.ambient] = self.streams(uniforms, light.ambient, env=env)
+                lstreams, extra = self._place_light(light, lu, hw, P, region, env)
                 cyc = sum(light.run_stream(part, region).total for _, part in lstreams)
                 comm = [isa.FloatUnary("neg", sel[0][0] + 4 * i, sel[0][0] + 4 * i, ff.FLOAT32)
                         for i in range(3)] if sel[0] is not None else []
@@ -248,7 +260,7 @@ class Shader:
         result.outputs = self.read_outputs(region)
         return result
 
-    def _place_light(self, light, uniforms, hw, P, region):
+    def _place_light(self, light, uniforms, hw, P, region, env=None):
         """The light's streams with its Ps, L and Cl (and an OpenGL light's
         Cla, Cls) in this surface's communication area (the surface's own
         slots when it has them; else slots at the high-water mark) and its
@@ -285,7 +297,8 @@ class Shader:
         if "P" not in mine:
             store_value(region, ps, codegen.ir.Type(codegen.FLOAT, (3,)), P)
         base = top - light.allocation.fixed_bytes
-        return light.streams(uniforms, False, base=base, ps_addr=ps, fixed_at=fixed_at), need
+        return light.streams(uniforms, False, base=base, ps_addr=ps, fixed_at=fixed_at,
+                             env=env), need
 
 
 # ---------------------------------------------------------------- host loads
@@ -345,8 +358,8 @@ _CORPUS_LIGHTS: dict = {}
 def sample_inputs(width: int = 8, height: int = 4) -> dict:
     """Standard globals for a ``width`` x ``height`` region (fixed seed 1): s, t
     at texel centres, P on a plane at z = 3, N jittered around -z, I = +z,
-    Cs = 0.8, Os = 1, dPdu = x, dPdv = y.  Only varying loops make cycles
-    depend on these values."""
+    Cs = 0.8, Os = 1, dPdu = x, dPdv = y, u, v = s, t and du, dv their
+    spacing.  Only varying loops make cycles depend on these values."""
     n = width * height
     i = np.arange(n)
     rng = np.random.default_rng(1)
@@ -355,7 +368,9 @@ def sample_inputs(width: int = 8, height: int = 4) -> dict:
             "P": np.stack([i % width / width, i // width / height, np.full(n, 3.0)], axis=-1),
             "N": N, "I": np.tile([0.0, 0.0, 1.0], (n, 1)), "Cs": np.full((n, 3), 0.8),
             "Os": np.ones((n, 3)), "dPdu": np.tile([1.0, 0, 0], (n, 1)),
-            "dPdv": np.tile([0, 1.0, 0], (n, 1))}
+            "dPdv": np.tile([0, 1.0, 0], (n, 1)),
+            "u": (i % width + 0.5) / width, "v": (i // width + 0.5) / height,
+            "du": np.full(n, 1 / width), "dv": np.full(n, 1 / height)}
 
 
 def _light(item) -> tuple:
@@ -371,8 +386,18 @@ def _light(item) -> tuple:
     return (lt if isinstance(lt, Shader) else Shader(lt)), u
 
 
+#: The texture memory of ``region_cost``: a grey RGB image under the name ""
+#: -- the default of a string parameter -- so a shader that looks up a
+#: texture named by a parameter left at its default can be costed.  A
+#: lookup's cycles do not depend on the image, but how many lookups a
+#: colour ``texture()`` makes does: one per channel the map has (a channel
+#: it lacks is a fill, pfman.host_frame.emit_texture), so the sample map has
+#: three, as a colour image does.
+SAMPLE_TEXTURES = {"": np.full((4, 4, 3), 0.5)}
+
+
 def region_cost(compiled, uniforms=None, lights=STANDARD_LIGHTS, variant: str = "exact",
-                width: int = 8, height: int = 4, inputs=None) -> tuple:
+                width: int = 8, height: int = 4, inputs=None, textures=None) -> tuple:
     """``(cycles, us)`` of shading one region with ``compiled`` (a compiled
     shader or a `Shader`) at these uniform values.
 
@@ -382,15 +407,21 @@ def region_cost(compiled, uniforms=None, lights=STANDARD_LIGHTS, variant: str = 
     Every PE runs every instruction, so the cycles are those of any region
     size (128x64 included) -- except that a varying loop runs until no PE is
     enabled, which depends on the pixels: ``inputs`` (default
-    ``sample_inputs(width, height)``) fixes them.  ``us`` at ``CLOCK_HZ``."""
+    ``sample_inputs(width, height)``) fixes them.  ``textures``: the region's
+    texture memory (default ``SAMPLE_TEXTURES``).  ``us`` at ``CLOCK_HZ``."""
     shader = compiled if isinstance(compiled, Shader) else Shader(compiled, variant)
-    region = Region(width, height)
+    textures = dict(SAMPLE_TEXTURES if textures is None else textures)
+    region = Region(width, height, textures=textures)
     inputs = sample_inputs(width, height) if inputs is None else inputs
+    env = DEFAULT_ENVIRONMENT.with_textures(textures)  # the host knows what texture memory holds
     if shader.kind == "surface":
-        cycles = shader.run(region, uniforms, [_light(x) for x in lights], inputs).total
+        cycles = shader.run(region, uniforms, [_light(x) for x in lights], inputs, env=env).total
+    elif shader.kind in stages.ALONE_KINDS:
+        cycles = shader.run(region, uniforms, (), stages.sample_inputs(shader, region, inputs),
+                            env=env).total
     else:
         P = inputs.get("P")
         shader.load_inputs(region, {"Ps": P} if shader.fixed_address("Ps") else {}, uniforms)
         store_value(region, shader.allocation.used_bytes, codegen.ir.Type(codegen.FLOAT, (3,)), P)
-        cycles = sum(sim_run(part, region).total for _, part in shader.streams(uniforms))
+        cycles = sum(sim_run(part, region).total for _, part in shader.streams(uniforms, env=env))
     return cycles, cycles_to_us(cycles, CLOCK_HZ)

@@ -28,7 +28,7 @@ from typing import Callable
 import numpy as np
 
 import fixedfloat as ff
-from fixedfloat import Fixed, FixedFormat, Float, FloatFormat, alu
+from fixedfloat import Fixed, FixedFormat, Float, FloatFormat, alu, words
 from fixedfloat.byteplanes import to_planes
 from fixedfloat.costs import CLOCK_HZ, cycles_to_us
 from fixedfloat.cycles import charge_micro, muted
@@ -369,11 +369,12 @@ def _coords(region: Region, addr: int, fmt) -> np.ndarray:
 @register(TextureLookup)
 def _texture(ins: TextureLookup, region: Region) -> None:
     image = region.texture(ins.texture)
-    if ins.channel >= 0:
-        arr = np.asarray(image)
+    if ins.channel >= 0 and np.ndim(image) != 2:     # a 2-D image is luminance: every
+        arr = np.asarray(image)                       # channel reads it (GL_LUMINANCE)
         if arr.ndim != 3 or ins.channel >= arr.shape[2]:
             raise ValueError(f"texture {ins.texture!r} has shape {arr.shape}; channel "
-                             f"{ins.channel} needs an (h, w, c) image with c > {ins.channel}")
+                             f"{ins.channel} needs an (h, w, c) image with c > {ins.channel}, "
+                             f"or a 2-D (luminance) image")
         image = arr[:, :, ins.channel]
     s = _coords(region, ins.s, ins.coord_fmt)
     t = _coords(region, ins.t, ins.coord_fmt)
@@ -603,7 +604,7 @@ def _indexed_load(ins: IndexedLoad, region: Region) -> None:
     out = [alu.const(0, region.lanes) for _ in range(ins.elem_bytes)]
     for k, flag in enumerate(flags):
         src = region.planes(ins.base + k * ins.elem_bytes, ins.elem_bytes)
-        out = alu.select_word(flag, src, out)
+        out = words.select_word(flag, src, out)
     region.write_planes(ins.dst, out)
 
 
@@ -615,7 +616,7 @@ def _indexed_store(ins: IndexedStore, region: Region) -> None:
         at = ins.base + k * ins.elem_bytes
         flag = alu.flag_and(flag, region.enable)
         old = region.planes(at, ins.elem_bytes)
-        region.write_planes(at, alu.select_word(flag, src, old), masked=False)
+        region.write_planes(at, words.select_word(flag, src, old), masked=False)
 
 
 @register(FixedMathCall)
@@ -627,3 +628,35 @@ def _fixed_math_call(ins: FixedMathCall, region: Region) -> None:
     if out.fmt != ins.out_fmt:
         out = ff.cast(out, ins.out_fmt, rounding="down", overflow="wrap")
     region.store(ins.dst, out)
+
+
+# ------------------------------------------------------------------ uniform tables, random numbers
+
+def _host_bytes(value, fmt) -> list:
+    """The bytes the host sends for one table entry component (as a Broadcast)."""
+    return _broadcast_bytes(Broadcast(0, fmt, value, overflow="saturate"), None)
+
+
+@register(isa.TableLookup)
+def _table_lookup(ins: isa.TableLookup, region: Region) -> None:
+    flags = _index_flags(ins, region)                   # one compare per entry
+    size = ins.fmt.nbytes
+    out = [alu.const(0, region.lanes) for _ in range(size * ins.components)]
+    for flag, entry in zip(flags, ins.values):
+        sent = [b for v in entry for b in _host_bytes(v, ins.fmt)]
+        planes = [alu.const(b, region.lanes) for b in sent]
+        out = words.select_word(flag, planes, out)
+    region.write_planes(ins.dst, out)
+
+
+@register(isa.PixelRandom)
+def _pixel_random(ins: isa.PixelRandom, region: Region) -> None:
+    from mathlib.cellnoise import cell_bytes
+    x, y = region.pixel_xy()
+    u8 = FixedFormat(8, 0, False)
+    lattice = [Fixed.from_raw(alu.store((v & 0xFF).astype(np.uint8)).astype(np.int64), u8)
+               for v in (x, y)]
+    lattice.append(Fixed.from_raw(np.full(region.lanes, ins.seed, dtype=np.int64), u8))
+    with ff.rounding(FLOAT_ROUNDING):
+        value = Float.from_fixed(cell_bytes(lattice), ff.FLOAT32)
+    region.store_float(ins.dst, value)

@@ -7,7 +7,7 @@ from ..engine import ENGINES
 
 _rounding = importlib.import_module("fixedfloat.rounding")   # the module, not the context manager
 #: modes whose result depends on more than the mode's name (a caller-given seed)
-SEEDED_MODES = tuple(getattr(_rounding, "SEEDED_MODES", ("stochastic",)))
+SEEDED_MODES = _rounding.SEEDED_MODES
 
 
 def names(values, allowed, what) -> list:

@@ -1,4 +1,4 @@
-"""The fast engine's two-limb path (fixedfloat.fixed_wide): every mul whose exact product
+"""The fast engine's two-limb path (fixedfloat.int128): every mul whose exact product
 leaves int64, and add / sub / cast (truncating, wrapping) whose aligned values do, against
 the Fraction reference -- operand formats up to 64 bits, signed and unsigned, outputs of
 every size up to 64 and exponents that shift the 128-bit intermediate both ways."""

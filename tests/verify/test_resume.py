@@ -28,7 +28,8 @@ def _chunk_lines(path):
 
 def test_resume_after_sigkill_equals_the_uninterrupted_run(tmp_path, all_pairs_serial_json):
     import fixedfloat
-    chunks = len(fixedfloat.ROUNDING_MODES) * (4 * 65536 // ALL_PAIRS["chunk_size"] + 1)
+    modes = len(fixedfloat.ROUNDING_MODES) - len(fixedfloat.SEEDED_MODES)   # seeded: skipped
+    chunks = modes * (4 * 65536 // ALL_PAIRS["chunk_size"] + 1)
     ckpt = tmp_path / "run.ckpt"
     victim = _cli("--workers", "2", "--checkpoint", str(ckpt), "--out", str(tmp_path / "never.json"),
                   start_new_session=True)
