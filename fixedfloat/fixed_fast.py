@@ -165,7 +165,10 @@ def _finish_w(v: W.W, lo: int, hi: int, e: int, out: FixedFormat, rounding: str,
     if s > 0:
         if rounding != "down":
             raise ValueError(f"two-limb values round down only, not {rounding!r}")
-        v = W.shr(v, min(s, 127)) if unsigned else W.sar(v, min(s, 127))
+        if unsigned and s >= 128:                 # an unsigned reading is below 2**128
+            v = W.W(np.zeros_like(v.hi), np.zeros_like(v.lo))
+        else:                                     # a signed one in [-2**127, 2**127)
+            v = W.shr(v, s) if unsigned else W.sar(v, min(s, 127))
         lo, hi = lo >> s, hi >> s
     elif s < 0:
         lo, hi = lo << -s, hi << -s
@@ -232,12 +235,17 @@ def _add_ranges(fa: FixedFormat, fb: FixedFormat, sign: int):
 
 def _add_split(x, y, sign, s):
     """floor((x +- y) / 2**s) of int64 words whose sum may not fit int64 (s >= 1): the
-    high parts and the carry of the low parts, no intermediate beyond int64."""
-    m, t = I64((1 << s) - 1), I64(s)
+    high parts and the carry of the low parts, no intermediate beyond int64.  Shifts
+    beyond 62 go in two steps (floor(floor(v / 2**62) / 2**(s - 62)) = floor(v / 2**s)):
+    the low parts' sum must stay below 2**63."""
+    s1 = min(s, 62)
+    m, t = I64((1 << s1) - 1), I64(s1)
     lo_sum = (x & m) + (y & m) if sign > 0 else (x & m) - (y & m)
     q = (x >> t) + (y >> t) if sign > 0 else (x >> t) - (y >> t)
     lo_sum >>= t
     q += lo_sum
+    if s > s1:
+        q >>= I64(min(s - s1, 63))          # |q| <= 4: 63 places give its sign
     return q
 
 
