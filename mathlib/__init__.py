@@ -30,6 +30,15 @@ for _m in (importlib.import_module(f".{_name}", __name__)
         __all__.append(_name)
 del _m, _name
 
+# The math functions on large arrays run in cache-sized blocks (mathlib/blocks.py: same bits
+# and cycles); sqrt is one native operation on the fast engine and gains nothing.
+from .blocks import blocked as _blocked  # noqa: E402
+
+for _name in FUNCTIONS:
+    if _name != "sqrt":
+        FUNCTIONS[_name] = globals()[_name] = _blocked(FUNCTIONS[_name])
+del _name
+
 
 def __getattr__(name):
     """``mathlib.noise`` is imported lazily (it is large and the reports may not need it)."""

@@ -79,12 +79,10 @@ def _num(v: float):
     return v if math.isfinite(v) else ("inf" if v > 0 else "nan")
 
 
-#: inputs evaluated at a time within a chunk: numpy arrays of this size stay in the CPU's
-#: caches (2-3x faster per lane than whole 2^22-input chunks; the bits do not depend on it)
-BLOCK = 1 << 16
-
-
 def _blocked(fn, x):
+    """fn over x a cache-sized block at a time (``mathlib.blocks.BLOCK`` inputs: 2-3x faster
+    per lane than whole 2^22-input chunks; the bits do not depend on it)."""
+    from mathlib.blocks import BLOCK
     return np.concatenate([fn(x[i:i + BLOCK]) for i in range(0, x.size, BLOCK)])
 
 
