@@ -1,6 +1,6 @@
 """Shared helpers of the mathlib tests: references that share no code with mathlib."""
-from decimal import Decimal, getcontext
-from fractions import Fraction
+import sys
+from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -8,21 +8,11 @@ import pytest
 
 from fitting.ulp import ulp_error  # measurement only, not the code under test
 
-
-def pi_fraction(digits: int = 120) -> Fraction:
-    """pi to ``digits`` decimal digits by the Gauss-Legendre (AGM) iteration in ``decimal``
-    (independent of mathlib's Machin-formula constant)."""
-    getcontext().prec = digits + 10
-    a, b, t, p = Decimal(1), Decimal(1) / Decimal(2).sqrt(), Decimal(1) / 4, Decimal(1)
-    for _ in range(10):                       # quadratic convergence: 10 steps >> 120 digits
-        an = (a + b) / 2
-        b = (a * b).sqrt()
-        t -= p * (a - an) ** 2
-        a, p = an, 2 * p
-    return Fraction((a + b) ** 2 / (4 * t))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "reference"))
+from exact_eval import pi_fraction  # noqa: E402  (the exact references of tests/reference)
 
 
-PI = pi_fraction()
+PI = pi_fraction(120)   # Gauss-Legendre in decimal, independent of mathlib's constant
 
 
 def f32(values) -> np.ndarray:
