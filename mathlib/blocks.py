@@ -17,6 +17,7 @@ caches; 2^16 lanes (0.5 MB per int64 array) run 2-9x faster per lane on this mac
 from __future__ import annotations
 
 import functools
+import inspect
 
 import numpy as np
 
@@ -35,8 +36,15 @@ __all__ = ["BLOCK", "blocked"]
 def blocked(fn):
     """``fn`` evaluated in blocks of ``BLOCK`` lanes where that cannot change what it
     returns or charges (module docstring)."""
+    arity = [p.name for p in inspect.signature(fn).parameters.values()].index("variant")
+
     @functools.wraps(fn)
     def run(*args, variant: str = "exact"):
+        if len(args) > arity:                     # the variant given by position
+            if len(args) > arity + 1:
+                raise TypeError(f"{fn.__name__}() takes {arity} arguments and a variant, "
+                                f"got {len(args)} positional arguments")
+            args, variant = args[:arity], args[arity]
         if current_engine() != "fast" or counting():
             return fn(*args, variant=variant)
         xs = [as_float32(a) for a in args]

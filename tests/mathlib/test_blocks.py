@@ -55,3 +55,16 @@ def test_counted_calls_are_not_blocked():
         with ff.count_cycles() as one_count:
             one(x)
     assert blocked_count.cycles == one_count.cycles > 0
+
+
+def test_variant_by_position_and_checked():
+    x = ff.Float.from_float(np.linspace(0.1, 3, BLOCK + 5, dtype=np.float32))
+    y = ff.Float.from_float(np.linspace(-2, 2, BLOCK + 5, dtype=np.float32))
+    with ff.engine("fast"):
+        assert np.array_equal(mathlib.pow(x, y, "fast").bits, mathlib.pow(x, y, variant="fast").bits)
+        assert np.array_equal(mathlib.log(x, "fast").bits,
+                              mathlib.FUNCTIONS["log"].__wrapped__(x, variant="fast").bits)
+        with pytest.raises(ValueError):
+            mathlib.log(x, "precise")
+        with pytest.raises(TypeError):
+            mathlib.log(x, "fast", "exact")
