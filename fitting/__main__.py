@@ -11,7 +11,7 @@ fork pool (see build); the output is the same for every N.
 
 Every number written is the same on every CPU, OpenBLAS kernel, thread count and numpy
 2.x version: no BLAS/LAPACK, no numpy transcendental function and no order-dependent
-reduction lies on the way to it (fitting.reference, fitting.linalg, measure.exact_sum,
+reduction lies on the way to it (fixedfloat.reference.series, fitting.linalg, measure.exact_sum,
 fitting.pcg64; tests/fitting/test_machine_independence.py runs --check under several
 OpenBLAS kernels).
 
@@ -43,10 +43,10 @@ NOTES = [
     "fit covers ([0, hi] for symmetric domains, mirrored by the odd/even form; log2/ln: "
     "quartic through 0 so the relative error stays finite at u = 1), "
     "coefficients rounded to nearest binary32.",
-    "ln and log2: mathlib evaluates these kernels in fixed point (mathlib/exponential.py, "
-    "_log_fixed) with these coefficients; the errors recorded here are those of the "
-    "binary32 evaluation the term search used, mathlib's own are in "
-    "`python -m reports precision`.",
+    "mathlib evaluates the exact kernels of sin, cos, tan, asin, atan_r, exp2, ln and log2 "
+    "(and exp2's fast one) in fixed point (mathlib/fixed_kernels.py, mathlib/exponential.py) "
+    "with these coefficients; the errors recorded here are those of the binary32 evaluation "
+    "the term search used, mathlib's own are in `python -m reports precision`.",
 ]
 
 

@@ -21,13 +21,23 @@ DOMAINS: dict = {}
 __all__ = ["FUNCTIONS", "DOMAINS", "VARIANTS", "check_variant", "evaluate", "kernel"]
 
 for _m in (importlib.import_module(f".{_name}", __name__)
-           for _name in ("trig", "inverse_trig", "exponential", "shading", "cellnoise")):
+           for _name in ("trig", "inverse_trig", "arctan", "exponential", "shading",
+                         "cellnoise")):
     FUNCTIONS.update(_m.FUNCTIONS)
     DOMAINS.update(_m.DOMAINS)
     for _name in _m.__all__:
         globals()[_name] = getattr(_m, _name)
         __all__.append(_name)
 del _m, _name
+
+# The math functions on large arrays run in cache-sized blocks (mathlib/blocks.py: same bits
+# and cycles); sqrt is one native operation on the fast engine and gains nothing.
+from .blocks import blocked as _blocked  # noqa: E402
+
+for _name in FUNCTIONS:
+    if _name != "sqrt":
+        FUNCTIONS[_name] = globals()[_name] = _blocked(FUNCTIONS[_name])
+del _name
 
 
 def __getattr__(name):

@@ -1,15 +1,19 @@
-"""The error measure of mathlib's functions against numpy float64 (shared by the ``math``
+"""The error measure of mathlib's functions against a float64 reference (shared by the ``math``
 campaigns and ``reports.precision``).
 
-On binary32 inputs ``x`` the reference is numpy's float64 function on ``x`` (exact inputs,
-float64 results): ``errors(y, f)`` gives, per input,
+On binary32 inputs ``x`` the reference is ``fixedfloat.reference.libm``'s float64 function on
+``x`` (exact inputs; results within 4 float64 ulps of the exact value and the same bits on
+every CPU, unlike numpy's np.sin & co.): ``errors(y, f)`` gives, per input,
 
 * ``ulp``: binary32 steps between the result and the reference rounded to binary32 (0 =
   correctly rounded); NaN matches NaN, +-inf match; a NaN against a number is infinite;
 * ``ulp_f64``: |y - f| / ulp32(f) with f the float64 value itself (``fitting.ulp``; finite
   f and y only);
 * ``rel``: |y - f| / |f| over the normal range of binary32 results (|f| >= 2^-126);
-* ``faithful``: y is one of the two binary32 neighbours of f (f itself when representable).
+* ``faithful``: y is one of the two binary32 neighbours of f (f itself when representable;
+  NaN for a NaN f).  With the reference within 4 float64 ulps of the exact value, this is
+  y's faithfulness to the exact value except where the exact value lies within 2^-27 ulp of
+  a binary32 number and y is 1 ulp off; ``ulp_f64`` < 1 - 2^-27 everywhere excludes that.
 
 mathlib is the code under test; it is imported when a function is evaluated (this module is
 a tool layered above mathlib, not part of fixedfloat's arithmetic).
@@ -21,15 +25,12 @@ import math
 import numpy as np
 
 import fixedfloat as ff
+from fixedfloat.reference import libm, series
 
 F32 = np.float32
 BIG = float(np.finfo(F32).max)
 
-REFERENCES = {
-    "sin": np.sin, "cos": np.cos, "tan": np.tan, "asin": np.arcsin, "acos": np.arccos,
-    "atan": np.arctan, "atan2": np.arctan2, "exp": np.exp, "exp2": np.exp2, "log": np.log,
-    "log2": np.log2, "pow": np.power, "sqrt": np.sqrt,
-}
+REFERENCES = libm.REFERENCES
 TWO_ARGS = ("atan2", "pow")
 
 
@@ -73,26 +74,34 @@ def errors(y: np.ndarray, f: np.ndarray) -> dict:
     """Per-input error arrays of binary32 results y against float64 references f."""
     from fitting.ulp import ulp_error
     y = np.asarray(y, dtype=F32)
-    with np.errstate(over="ignore", invalid="ignore"):
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         r = f.astype(F32)
-    ulp = np.abs(_ordinal(y) - _ordinal(r)).astype(np.float64)
-    ny, nr = np.isnan(y), np.isnan(r)
-    ulp[ny & nr] = 0.0
-    ulp[ny ^ nr] = np.inf
-    fin = np.isfinite(f) & np.isfinite(y) & (np.abs(f) <= BIG)
-    frac = np.zeros_like(f)
-    frac[fin] = ulp_error(y[fin], f[fin])
-    rel = np.zeros_like(f)
-    nz = fin & (np.abs(f) >= 2.0 ** -126)        # relative error of normal results only
-    rel[nz] = np.abs(y[nz].astype(np.float64) - f[nz]) / np.abs(f[nz])
-    return {"ulp": ulp, "ulp_f64": frac, "rel": rel}
+        ulp = np.abs(_ordinal(y) - _ordinal(r)).astype(np.float64)
+        ny, nr = np.isnan(y), np.isnan(r)
+        ulp[ny & nr] = 0.0
+        ulp[ny ^ nr] = np.inf
+        af = np.abs(f)
+        fin = np.isfinite(y) & (af <= BIG)        # (NaN f compares false)
+        yd = y.astype(np.float64)
+        frac = np.where(fin, ulp_error(yd, f), 0.0)               # elementwise: as on fin only
+        nz = fin & (af >= 2.0 ** -126)           # relative error of normal results only
+        rel = np.where(nz, np.abs(yd - f) / af, 0.0)
+    return {"ulp": ulp, "ulp_f64": frac, "rel": rel, "faithful": faithful(y, f, r)}
 
 
-def faithful(y: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """Whether each binary32 y is a faithful rounding of the float64 f (NaN for NaN)."""
+def rel_bits(max_rel: float):
+    """-log2(max_rel): None for 0, 0.0 for an infinite error (the deterministic log2)."""
+    if max_rel == 0:
+        return None
+    return -series.log2(max_rel) if math.isfinite(max_rel) else 0.0
+
+
+def faithful(y: np.ndarray, f: np.ndarray, r: np.ndarray | None = None) -> np.ndarray:
+    """Whether each binary32 y is a faithful rounding of the float64 f (NaN for NaN);
+    ``r``: f rounded to binary32, if the caller has it."""
     y = np.asarray(y, dtype=F32)
     with np.errstate(over="ignore", invalid="ignore"):
-        r = f.astype(F32)
+        r = f.astype(F32) if r is None else r
         rd = np.where(r.astype(np.float64) > f, np.nextafter(r, F32(-np.inf)), r)
         ru = np.where(r.astype(np.float64) < f, np.nextafter(r, F32(np.inf)), r)
     ok = (y == rd) | (y == ru)
@@ -117,6 +126,6 @@ def evaluate_reduced(name: str, variant: str, x) -> np.ndarray:
 
 
 def reference(name: str, args) -> np.ndarray:
-    """numpy float64's function on the (binary32) arguments."""
+    """The deterministic float64 reference on the (binary32) arguments."""
     with np.errstate(all="ignore"):
-        return REFERENCES[name](*(a.astype(np.float64) for a in args))
+        return REFERENCES[name](*(np.asarray(a).astype(np.float64) for a in args))

@@ -1,12 +1,14 @@
 """Campaign kind ``math``: a mathlib function x variant on every binary32 of its reduced
-domain (or of a given ``interval``), measured against numpy float64 (``math_measure``).
+domain (or of a given ``interval``), measured against the deterministic float64 reference
+(``math_measure``).
 
 A task's row: ``max_ulp`` / ``mean_ulp`` against the reference rounded to binary32,
 ``max_ulp_f64`` against the unrounded float64, ``max_rel`` / ``rel_bits``, ``argmax`` (the
 first input of the largest ulp error, in sweep order), ``not_faithful`` (results that are not
 one of the two binary32 neighbours of the reference), a ``histogram`` of the ulp errors and
 the ``worst`` inputs by ``ulp_f64``.  ``max_ulp`` given in the spec (``--max-ulp``) makes
-every input above it a mismatch.  The merge adds the per-chunk integer-valued ulp sums in
+every input above it a mismatch; ``faithful`` (``--faithful``) every result that is not
+faithfully rounded.  The merge adds the per-chunk integer-valued ulp sums in
 chunk order, so the rows equal ``reports.precision``'s for any chunk size.
 """
 from __future__ import annotations
@@ -39,6 +41,7 @@ def normalize(spec: dict) -> dict:
             raise ValueError(f"interval {iv!r}: expected lo <= hi")
         out["interval"] = [lo, hi]
     out["max_ulp"] = None if out.get("max_ulp") is None else float(out["max_ulp"])
+    out["faithful"] = bool(out.get("faithful", False))
     out["worst"] = int(out.get("worst", 8))
     return out
 
@@ -76,12 +79,21 @@ def _num(v: float):
     return v if math.isfinite(v) else ("inf" if v > 0 else "nan")
 
 
+def _blocked(fn, x):
+    """fn over x a cache-sized block at a time (``mathlib.blocks.BLOCK`` inputs: 2-3x faster
+    per lane than whole 2^22-input chunks; the bits do not depend on it)."""
+    from mathlib.blocks import BLOCK
+    return np.concatenate([fn(x[i:i + BLOCK]) for i in range(0, x.size, BLOCK)])
+
+
 def run_chunk(spec, task, start, stop) -> dict:
     x = inputs(task, start, stop)
     name, variant = task["function"], task["variant"]
-    y = (M.evaluate_reduced(name, variant, x) if task["sweep"] == "reduced"
-         else M.evaluate(name, variant, (x,)))
-    f = M.reference(name, (x,))
+    if task["sweep"] == "reduced":
+        y = _blocked(lambda b: M.evaluate_reduced(name, variant, b), x)
+    else:
+        y = _blocked(lambda b: M.evaluate(name, variant, (b,)), x)
+    f = _blocked(lambda b: M.reference(name, (b,)), x)
     e = M.errors(y, f)
     ulp = e["ulp"]
     fin = np.isfinite(ulp)
@@ -91,14 +103,17 @@ def run_chunk(spec, task, start, stop) -> dict:
     k = min(spec["worst"], x.size)
     order = np.lexsort((np.arange(x.size), -ulp, -e["ulp_f64"]))[:k]
     worst = [_entry(start + int(j), x[j], y[j], ulp[j], e["ulp_f64"][j]) for j in order]
-    over = np.flatnonzero(ulp > spec["max_ulp"]) if spec["max_ulp"] is not None else np.zeros(0, int)
+    bad = ulp > spec["max_ulp"] if spec["max_ulp"] is not None else np.zeros(x.size, bool)
+    if spec.get("faithful"):
+        bad |= ~e["faithful"]
+    over = np.flatnonzero(bad)
     failures = [_entry(start + int(j), x[j], y[j], ulp[j], e["ulp_f64"][j], f[j])
                 for j in over[:spec["max_failures"]]]
     return {"cases": int(x.size), "mismatches": int(over.size), "failures": failures,
             "ulp_sum": float(ulp[fin].sum()), "ulp_inf": bool((~fin).any()),
             "max_ulp": _num(float(ulp[i])), "argmax": [float(x[i])],
             "max_ulp_f64": float(e["ulp_f64"].max()), "max_rel": float(e["rel"].max()),
-            "not_faithful": int((~M.faithful(y, f)).sum()), "histogram": hist.tolist(),
+            "not_faithful": int((~e["faithful"]).sum()), "histogram": hist.tolist(),
             "worst": worst}
 
 
@@ -120,7 +135,7 @@ def merge_task(spec, task, results) -> dict:
         if float(r["max_ulp"]) > max_ulp or arg is None:
             max_ulp, arg = float(r["max_ulp"]), r["argmax"]
     max_rel = max(r["max_rel"] for r in results)
-    bits = None if max_rel == 0 else (-math.log2(max_rel) if math.isfinite(max_rel) else 0.0)
+    bits = M.rel_bits(max_rel)
     hist = np.sum([r["histogram"] for r in results], axis=0).tolist()
     worst = sorted((w for r in results for w in r["worst"]),
                    key=lambda w: (-w["ulp_f64"], -float(w["ulp"]), w["case"]))[:spec["worst"]]
@@ -132,4 +147,5 @@ def merge_task(spec, task, results) -> dict:
             "rel_bits": bits, "argmax": arg,
             "not_faithful": sum(r["not_faithful"] for r in results),
             "histogram": {lab: c for lab, c in zip(HIST_LABELS, hist) if c},
-            "worst": worst, "max_ulp_allowed": spec["max_ulp"]}
+            "worst": worst, "max_ulp_allowed": spec["max_ulp"],
+            "faithful_required": spec.get("faithful", False)}
