@@ -99,7 +99,7 @@ def horner(coef: tuple, t: ff.Float, ftz: bool = False) -> ff.Float:
 
 
 _CONSTS = {v: const(v) for v in (0.5, 1.0, 1.5)}
-_HALF, _ONE, _ONE_HALF = _CONSTS[0.5], _CONSTS[1.0], _CONSTS[1.5]
+_ONE = _CONSTS[1.0]
 _T_IS_X2, _NEEDS_X2 = kernel_forms.T_IS_X2, kernel_forms.NEEDS_X2
 
 
