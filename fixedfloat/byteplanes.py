@@ -27,6 +27,48 @@ def _word_dtype(nbytes: int, signed: bool):
 _UWORD = {n: _word_dtype(n, False) for n in range(1, 9)}
 _SWORD = {n: _word_dtype(n, True) for n in range(1, 9)}
 _SHIFTS = {n: tuple(8 * i for i in range(1, n)) for n in range(1, 9)}
+#: little-endian unsigned words of 2, 4, 8 bytes (their uint8 views are the planes, low first)
+_LE = {2: np.dtype("<u2"), 4: np.dtype("<u4"), 8: np.dtype("<u8")}
+
+
+class Packed(list):
+    """Byte planes that are the low bytes of one lane-major little-endian unsigned array
+    ``word`` (each plane a column view of it): the fused chains of ``fixedfloat.words`` and
+    ``from_planes`` read ``word`` instead of the planes (one numpy pass for a whole chain).
+    Prefix slices stay packed; any other list operation gives a plain list of planes."""
+
+    __slots__ = ("word",)
+
+    def __getitem__(self, i):
+        if isinstance(i, slice) and i.start in (None, 0) and i.step in (None, 1):
+            n = len(range(*i.indices(len(self))))
+            if n == len(self):
+                return self
+            p = Packed(list.__getitem__(self, i))
+            p.word = self.word
+            return p
+        return list.__getitem__(self, i)
+
+
+def packed(word: np.ndarray, nbytes: int) -> "Packed | list":
+    """The ``nbytes`` (<= the word's size) low byte planes of the little-endian unsigned
+    array ``word``, as column views."""
+    u8 = word.view(U8).reshape(-1, word.dtype.itemsize)
+    p = Packed(u8[:, i] for i in range(nbytes))
+    p.word = word
+    return p
+
+
+def word_of(planes, nbytes: int):
+    """The unsigned integer value of the planes as uint64 (None unless ``planes`` is
+    ``Packed`` with exactly ``nbytes`` planes); exact below 2**64."""
+    if not isinstance(planes, Packed) or len(planes) != nbytes:
+        return None
+    w = planes.word
+    v = w.astype(np.uint64)
+    if nbytes < w.dtype.itemsize:
+        v &= np.uint64((1 << (8 * nbytes)) - 1)
+    return v
 
 
 def to_planes(raw: np.ndarray, nbytes: int) -> list[np.ndarray]:
@@ -36,9 +78,8 @@ def to_planes(raw: np.ndarray, nbytes: int) -> list[np.ndarray]:
     if kind == "i" or kind == "u":                   # the hot path: no checks needed
         if nbytes == 1:
             return [flat.astype(U8)]                 # a C integer cast keeps the low bits
-        if nbytes <= 8:
-            w = flat.astype(_UWORD[nbytes])
-            return [w.astype(U8)] + [(w >> s).astype(U8) for s in _SHIFTS[nbytes]]
+        if nbytes <= 8:                              # one cast; the planes are its bytes
+            return packed(flat.astype(_LE[_UWORD[nbytes].itemsize]), nbytes)
     if flat.dtype == object:
         return [np.array([(int(v) >> (8 * i)) & 0xFF for v in flat], dtype=U8)
                 for i in range(nbytes)]
@@ -61,6 +102,19 @@ def from_planes(planes: list[np.ndarray], signed: bool) -> np.ndarray:
     n = len(planes)
     if n == 0:
         return np.zeros(0, dtype=np.int64)
+    if isinstance(planes, Packed) and n == planes.word.dtype.itemsize and n < 8:
+        w = planes.word                            # the word itself, read signed or not
+        return (w.view(w.dtype.str.replace("u", "i")) if signed else w).astype(np.int64)
+    if isinstance(planes, Packed) and n < 8:
+        v = word_of(planes, n).view(np.int64)
+        if signed:
+            sh = np.int64(64 - 8 * n)
+            v <<= sh
+            v >>= sh
+        return v
+    if isinstance(planes, Packed) and n == 8:
+        v = planes.word.astype(np.uint64, copy=False)
+        return v.view(np.int64) if signed else v
     if n <= 8:
         dt = _SWORD[n] if signed else _UWORD[n]
         top = planes[-1]

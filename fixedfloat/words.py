@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import alu
-from .byteplanes import from_planes, to_planes
+from .byteplanes import Packed, from_planes, packed, to_planes, word_of
 
 U8 = np.uint8
 U16 = np.uint16
@@ -133,9 +133,25 @@ def select_word(flag: np.ndarray, a: list, b: list) -> list:
     return [y ^ ((x ^ y) & m) for x, y in zip(a, b)]
 
 
-def add_chain(a: list, b: list, carry: np.ndarray) -> tuple[list, np.ndarray]:
-    """``add`` chained from the low byte up (``len(a)`` adds): (bytes, carry out)."""
+def add_chain(a: list, b: list, carry: np.ndarray, carry_out: bool = True
+              ) -> tuple[list, np.ndarray]:
+    """``add`` chained from the low byte up (``len(a)`` adds): (bytes, carry out; None
+    without ``carry_out``).  Packed operands (``byteplanes.Packed``) of at most 7 bytes are
+    added as integers in one pass (the same bytes and carry)."""
     alu.charge("add", len(a))
+    n = len(a)
+    if not carry_out and isinstance(a, Packed) and isinstance(b, Packed) and n == len(b) \
+            and a.word.dtype == b.word.dtype and n <= a.word.dtype.itemsize:
+        x = a.word + b.word                        # modulo the word: the low n bytes exact
+        if not alu.is_cleared_flag(carry):
+            x += carry
+        return packed(x, n), None
+    if 0 < n <= 7 and n == len(b):
+        x, y = word_of(a, n), word_of(b, n)
+        if x is not None and y is not None:
+            x += y
+            x += carry
+            return packed(x, n), (x >> np.uint64(8 * n)).astype(U8) if carry_out else None
     out, c = [], carry.astype(U16)
     for x, y in zip(a, b):
         t = x.astype(U16) + y + c
@@ -205,10 +221,28 @@ def move_masked_rows(en: np.ndarray, S: np.ndarray, D: np.ndarray, rows) -> np.n
 
 
 
-def sub_chain(a: list, b: list, borrow: np.ndarray) -> tuple[list, np.ndarray]:
+def sub_chain(a: list, b: list, borrow: np.ndarray, borrow_out: bool = True
+              ) -> tuple[list, np.ndarray]:
     """``sub`` chained from the low byte up (one per byte pair): (bytes of
-    ``a - b - borrow``, borrow out)."""
+    ``a - b - borrow``, borrow out; None without ``borrow_out``).  Packed operands of at
+    most 7 bytes: one integer pass."""
     alu.charge("sub", min(len(a), len(b)))
+    n = len(a)
+    if not borrow_out and isinstance(a, Packed) and isinstance(b, Packed) and n == len(b) \
+            and a.word.dtype == b.word.dtype and n <= a.word.dtype.itemsize:
+        x = a.word - b.word                        # modulo the word: the low n bytes exact
+        if not alu.is_cleared_flag(borrow):
+            x -= borrow
+        return packed(x, n), None
+    if 0 < n <= 7 and n == len(b):
+        x, y = word_of(a, n), word_of(b, n)
+        if x is not None and y is not None:
+            t = x.view(np.int64)
+            t -= y.view(np.int64)
+            t -= borrow
+            bo = (t < 0).view(U8) if borrow_out else None
+            t &= np.int64((1 << (8 * n)) - 1)
+            return packed(t.view(np.uint64), n), bo
     out, c = [], borrow.astype(np.int16)
     for x, y in zip(a, b):
         t = x.astype(np.int16) - y - c
@@ -353,14 +387,14 @@ def extend(w: Word, nbytes: int, k: Consts) -> Word:
 def add(a: Word, b: Word, nbytes: int, k: Consts, signed: bool = True) -> Word:
     """``a + b`` modulo ``256**nbytes``."""
     a, b = extend(a, nbytes, k), extend(b, nbytes, k)
-    out, _ = add_chain(a.b, b.b, alu.flag_const(0, a.lanes))
+    out, _ = add_chain(a.b, b.b, alu.flag_set(0, a.lanes), carry_out=False)
     return Word(out, signed)
 
 
 def sub(a: Word, b: Word, nbytes: int, k: Consts, signed: bool = True) -> Word:
     """``a - b`` modulo ``256**nbytes``."""
     a, b = extend(a, nbytes, k), extend(b, nbytes, k)
-    out, _ = sub_chain(a.b, b.b, alu.flag_const(0, a.lanes))
+    out, _ = sub_chain(a.b, b.b, alu.flag_set(0, a.lanes), borrow_out=False)
     return Word(out, signed)
 
 
