@@ -7,7 +7,7 @@ import importlib
 import json
 from pathlib import Path
 
-MODULES = ("bench_fixed", "bench_float", "bench_brick", "bench_frame")
+MODULES = ("bench_table", "bench_fixed", "bench_float", "bench_brick", "bench_frame")
 
 
 def main(argv=None) -> int:
@@ -28,6 +28,9 @@ def main(argv=None) -> int:
         text = json.dumps(result, indent=2)
         (args.out / f"{name}.json").write_text(text + "\n")
         print(text)
+        if hasattr(mod, "table"):                   # a text form of the same numbers
+            (args.out / f"{name}.txt").write_text(mod.table(result) + "\n")
+            print(mod.table(result))
     return 0
 
 
