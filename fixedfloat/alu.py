@@ -20,15 +20,17 @@ from __future__ import annotations
 import numpy as np
 
 from .costs import MICRO_OP_CYCLES as _COST
-from .cycles import charge_micro
+from .cycles import _counters, _frames, charge_micro
 
 
 def charge(name: str, count: int = 1) -> None:
     """Charge ``count`` instructions of micro-op ``name`` (its cost-table entry
     each).  Every micro-op below charges through here, and so do the fused
     chains of ``fixedfloat.words`` (``count`` byte micro-ops computed in one
-    numpy pass): nothing else reads the cost table."""
-    charge_micro(name, count * _COST[name])
+    numpy pass): nothing else reads the cost table.  (With no counter and no
+    recording frame a charge reaches nobody: skipped here, a call saved.)"""
+    if _frames or _counters:
+        charge_micro(name, count * _COST[name])
 
 
 U8 = np.uint8
@@ -76,10 +78,10 @@ def add(a: np.ndarray, b: np.ndarray, carry: np.ndarray) -> tuple[np.ndarray, np
 def sub(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``a - b - borrow`` -> (low byte, borrow out: 1 if it went below 0)."""
     charge("sub")
-    t = a.astype(U16) + 0x100
+    t = a.astype(np.int16)
     t -= b
     t -= borrow
-    return t.astype(U8), (t < 0x100).astype(U8)
+    return t.astype(U8), (t < 0).view(U8)            # astype keeps the low byte
 
 
 def compare(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> np.ndarray:
@@ -118,6 +120,8 @@ def not_(a: np.ndarray) -> np.ndarray:
 def sign(a: np.ndarray) -> np.ndarray:
     """0xFF where bit 7 of ``a`` is set, else 0x00 (arithmetic shift by 7)."""
     charge("sign")
+    if a.dtype == U8:
+        return (a.view(np.int8) >> np.int8(7)).view(U8)
     return _u8(-(a.astype(I32) >> 7))
 
 
@@ -129,6 +133,14 @@ def funnel(hi: np.ndarray, lo: np.ndarray, k: int) -> np.ndarray:
     if not 0 <= k <= 8:
         raise ValueError(f"funnel shift amount {k} outside 0..8")
     charge("funnel")
+    if hi.dtype == U8 and lo.dtype == U8:            # bytes: two shifts wrapping in uint8
+        if k == 0:
+            return lo.copy()
+        if k == 8:
+            return hi.copy()
+        out = lo >> U8(k)
+        out |= hi << U8(8 - k)
+        return out
     return _u8(((hi.astype(I32) << 8) | lo) >> k)
 
 
@@ -141,13 +153,13 @@ def select(flag: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def flag_from(cond: np.ndarray) -> np.ndarray:
     """Load the enable/carry flag from bit 0 of a byte."""
     charge("flag")
-    return (cond & 1).astype(U8)
+    return cond & U8(1) if cond.dtype == U8 else (cond & 1).astype(U8)
 
 
 def flag_not(f: np.ndarray) -> np.ndarray:
     """Invert a flag (flip the enable bits, as an ``else`` does)."""
     charge("flag")
-    return (f ^ 1).astype(U8)
+    return f ^ U8(1) if f.dtype == U8 else (f ^ 1).astype(U8)
 
 
 def flag_and(f: np.ndarray, g: np.ndarray) -> np.ndarray:
@@ -294,9 +306,13 @@ def sqrtstep(rem: np.ndarray, shift_in: np.ndarray, root: np.ndarray, root_below
 # 1 write on top of computing the new value.)  ``en`` is a flag (uint8 0/1).
 def _blend(en: np.ndarray, new: np.ndarray, old: np.ndarray) -> np.ndarray:
     """``new`` where ``en`` (0/1) is 1, else ``old`` (bytes; branch-free)."""
-    m = np.negative(en.astype(U8, copy=False))
-    old = old.astype(U8, copy=False)
-    return old ^ ((new.astype(U8, copy=False) ^ old) & m)
+    m = np.negative(en if en.dtype == U8 else en.astype(U8))
+    if old.dtype != U8:
+        old = old.astype(U8)
+    t = new ^ old if new.dtype == U8 else new.astype(U8) ^ old
+    t &= m
+    t ^= old
+    return t
 
 
 def move_masked(en: np.ndarray, src: np.ndarray, dst: np.ndarray) -> np.ndarray:
@@ -365,6 +381,12 @@ def const_shared(value: int, lanes: int) -> np.ndarray:
     charge("const")
     return _shared(_CONST_CACHE, value & 0xFF, lanes)
 
+
+
+def const_zero(lanes: int):
+    """The shared constant byte 0 of ``const_shared(0, lanes)`` if it exists (None
+    otherwise), so fused chains can tell a constant-zero operand; no cycles."""
+    return _CONST_CACHE.get((0, lanes))
 
 
 def is_cleared_flag(f: np.ndarray) -> bool:

@@ -116,13 +116,19 @@ def compare_chain(a: list, b: list, borrow: np.ndarray) -> np.ndarray:
     final borrow, i.e. 1 where the unsigned multi-byte ``a < b`` (or equal and
     ``borrow``)."""
     alu.charge("compare", len(a))
+    zero = alu.const_zero(a[0].shape[0]) if a else None
     if a and alu.is_cleared_flag(borrow):
         c = a[0] < b[0]                    # borrow-in 0: skip the equality term
         a, b = a[1:], b[1:]
     else:
         c = borrow.view(bool) if borrow.dtype == U8 else borrow.astype(bool)
     for x, y in zip(a, b):
-        c = (x < y) | ((x == y) & c)
+        if y is zero:                      # x < 0 never: borrow through where x == 0
+            c = (x == y) & c
+        elif x is zero:                    # 0 < y, or y == 0 and the borrow
+            c = (y != x) | c
+        else:
+            c = (x < y) | ((x == y) & c)
     return c.view(U8)
 
 
@@ -189,12 +195,11 @@ def shift1_masked_rows(en: np.ndarray, A: np.ndarray, carry_in: np.ndarray, left
         Y[0] |= cin
         carry = out[-1]
     else:
-        out = A & U8((1 << bits) - 1)
-        Y = A >> U8(bits)
         up = U8(1 << (8 - bits))
-        Y[:-1] |= out[1:] * up
+        Y = A >> U8(bits)
+        Y[:-1] |= A[1:] * up                  # each byte's low bits, moved to the top (wraps)
         Y[-1] |= cin * up
-        carry = out[0]
+        carry = A[0] & U8((1 << bits) - 1)
     m = np.negative(en.astype(U8, copy=False))
     Y ^= A
     Y &= m
