@@ -94,6 +94,11 @@ def compare(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> np.ndarray:
     if a.dtype == U8 and b.dtype == U8 and borrow.dtype == U8:
         if is_cleared_flag(borrow):
             return (a < b).view(U8)
+        zero = _CONST_CACHE.get((0, a.shape[0]))
+        if a is zero:                                # 0 < b, or b == 0 and the borrow
+            return ((b != a) | borrow.view(bool)).view(U8)
+        if b is zero:                                # a < 0 never
+            return ((a == b) & borrow.view(bool)).view(U8)
         return ((a < b) | ((a == b) & borrow.view(bool))).view(U8)
     return ((a.astype(I32) - b - borrow) < 0).astype(U8)
 
@@ -324,7 +329,12 @@ def move_masked(en: np.ndarray, src: np.ndarray, dst: np.ndarray) -> np.ndarray:
 def or_masked(en: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``a |= b`` in enabled lanes (a ``logic`` op: 2 reads + 1 write)."""
     charge("logic")
-    return _blend(en, a | b, a)
+    m = np.negative(en if en.dtype == U8 else en.astype(U8))
+    if b.dtype != U8:
+        b = b.astype(U8)
+    t = b & m                                     # a | b where enabled, a elsewhere
+    t |= a if a.dtype == U8 else a.astype(U8)
+    return t
 
 
 def sub_masked(en: np.ndarray, a: np.ndarray, b: np.ndarray, borrow: np.ndarray

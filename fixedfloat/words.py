@@ -76,10 +76,13 @@ class Consts:
         self._c: dict[int, np.ndarray] = {}
 
     def __call__(self, v: int) -> np.ndarray:
-        v &= 0xFF
-        if v not in self._c:
-            self._c[v] = alu.const_shared(v, self.lanes)
-        return self._c[v]
+        c = self._c.get(v)
+        if c is None:
+            c = self._c.get(v & 0xFF)
+            if c is None:
+                c = self._c[v & 0xFF] = alu.const_shared(v, self.lanes)
+            self._c[v] = c
+        return c
 
     def word(self, v: int, nbytes: int) -> list:
         return [self((v >> (8 * i)) & 0xFF) for i in range(nbytes)]
@@ -136,7 +139,8 @@ def select_word(flag: np.ndarray, a: list, b: list) -> list:
     """``select`` of each byte pair (``len(a)`` selects)."""
     alu.charge("select", len(a))
     m = np.negative(flag.astype(U8, copy=False))
-    return [y ^ ((x ^ y) & m) for x, y in zip(a, b)]
+    zero = alu.const_zero(m.shape[0])
+    return [x & m if y is zero else y ^ ((x ^ y) & m) for x, y in zip(a, b)]
 
 
 def add_chain(a: list, b: list, carry: np.ndarray, carry_out: bool = True
