@@ -109,8 +109,7 @@ def shift1_masked_word(en: np.ndarray, word: list, carry_in: np.ndarray, left: b
     ``word`` (low byte first for a left shift, high byte first for a right
     shift; each 1 read + 1 write): returns (bytes, the bits that leave the last
     byte, for every lane)."""
-    rows, carry = shift1_masked_rows(en, np.stack([w.astype(U8, copy=False) for w in word]),
-                                     carry_in, left, bits)
+    rows, carry = shift1_masked_rows(en, _stacked(word), carry_in, left, bits)
     return list(rows), carry
 
 
@@ -364,7 +363,15 @@ def bit_flag(x: np.ndarray, j: int, k: Consts) -> np.ndarray:
 def as_rows(word: list, k: Consts) -> tuple[np.ndarray, list]:
     """A byte list as a 2-D array (bytes x lanes) for the ``*_rows`` chains,
     and which rows are the constant 0."""
-    return np.stack([w.astype(U8, copy=False) for w in word]), [w is k(0) for w in word]
+    return _stacked(word), [w is k(0) for w in word]
+
+
+def _stacked(word: list) -> np.ndarray:
+    """The bytes of ``word`` as the rows of a new 2-D uint8 array."""
+    out = np.empty((len(word), word[0].shape[0]), U8)
+    for i, w in enumerate(word):
+        out[i] = w
+    return out
 
 
 def lt_pow2(a: list, t: int, k: Consts) -> np.ndarray:
