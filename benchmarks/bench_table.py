@@ -18,7 +18,9 @@ more between runs.
   (TIES_EVEN / TO_ZERO; it has no flush-to-zero, so its row is the same for
   both; no sqrt, and no float -> fixed conversion is timed for it).  numpy
   float32 runs the float32 form of the op (a conversion to fixed: multiply by
-  2**16 and cast to int32; from fixed: int32 -> float32 and a multiply).
+  2**16 and cast to int32; from fixed: int32 -> float32 and a multiply; between
+  formats: float32 -> float16 for a narrowing, float16 -> float32 for binary16
+  and bfloat16 -> binary32).
   Targets: at least as fast as APyTypes, and within 10x numpy float32 where
   the format has at most 24 significand bits.
 * Fixed rows (fast engine, 1e6 lanes): add, mul, div of fixed<16,8>,
@@ -79,13 +81,15 @@ def _ours(fx, fy, fq, name, fmt_name):
 
 def _numpy32(x32, y32, q32, name):
     s = np.float32(2 ** 16)
+    x16 = x32.astype(np.float16)
     return {
         "add": lambda: x32 + y32, "sub": lambda: x32 - y32, "mul": lambda: x32 * y32,
         "div": lambda: x32 / y32, "sqrt": lambda: np.sqrt(x32),
         "lt": lambda: x32 < y32, "eq": lambda: x32 == y32,
         "to_fixed": lambda: (x32 * s).astype(np.int32),
         "from_fixed": lambda: q32.astype(np.float32) * np.float32(2.0 ** -16),
-        "to_format": lambda: x32.astype(np.float16),
+        "to_format": lambda: x32.astype(np.float16),          # narrowing
+        "to_format_widen": lambda: x16.astype(np.float32),
     }[name]
 
 
@@ -111,7 +115,7 @@ def float_rows(lanes: int = LANES, repeat: int = 3) -> tuple[list, str]:
     y32 = (rng.random(lanes) * 3.5 + 0.5).astype(np.float32)
     q32 = (x32 * np.float32(2 ** 16)).astype(np.int32)
     np_ns = {name: _ns(best_us(_numpy32(x32, y32, q32, name), repeat=5, number=1), lanes)
-             for name in OPS}
+             for name in OPS + ("to_format_widen",)}
     for fmt_name, fmt in FORMATS.items():
         x, y, fx, fy = _operands(rng, fmt, lanes)
         fq = Fixed.from_raw(np.round(x * 2 ** 16).astype(np.int64), FIX32)
@@ -135,17 +139,19 @@ def float_rows(lanes: int = LANES, repeat: int = 3) -> tuple[list, str]:
                             np.errstate(all="ignore"):
                         ns = _ns(best_us(_ours(fx, fy, fq, name, fmt_name),
                                          repeat=repeat, number=1), lanes)
+                    ref = np_ns["to_format_widen" if name == "to_format" and
+                                CONVERT_TO[fmt_name] == FLOAT32 and fmt.precision < 24 else name]
                     row = {"op": name, "format": fmt_name, "mode": mode, "ftz": ftz,
                            "lanes": lanes, "ours_ns_per_lane": ns,
-                           "numpy_float32_ns_per_lane": np_ns[name],
-                           "ratio_to_numpy_float32": round(ns / np_ns[name], 1)}
+                           "numpy_float32_ns_per_lane": ref,
+                           "ratio_to_numpy_float32": round(ns / ref, 1)}
                     checks = []
                     if name in apy_ns:
                         row["apytypes_ns_per_lane"] = apy_ns[name]
                         row["ratio_to_apytypes"] = round(ns / apy_ns[name], 2)
                         checks.append(ns <= apy_ns[name])
                     if fmt.precision <= 24:
-                        checks.append(ns <= 10 * np_ns[name])
+                        checks.append(ns <= 10 * ref)
                     row["target"] = ("<= apytypes" if name in apy_ns else "") + \
                         (" and <= 10x numpy float32" if fmt.precision <= 24 else "")
                     row["meets"] = all(checks) if checks else None
