@@ -338,11 +338,16 @@ def or_masked(en: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def sub_masked(en: np.ndarray, a: np.ndarray, b: np.ndarray, borrow: np.ndarray
-               ) -> tuple[np.ndarray, np.ndarray]:
-    """``a -= b + borrow`` in enabled lanes (a ``sub``); returns (byte, borrow out)."""
+               ) -> np.ndarray:
+    """``a -= b + borrow`` in enabled lanes (a ``sub``); returns the byte (the
+    borrow out is left unread: no program reads it)."""
     charge("sub")
+    if a.dtype == U8 and b.dtype == U8:
+        t = a - b                                    # modulo 256
+        t -= borrow
+        return _blend(en, t, a)
     t = a.astype(np.int16) - b - borrow
-    return _blend(en, t.astype(U8), a), (t < 0).view(U8)
+    return _blend(en, t.astype(U8), a)
 
 
 def random(plane: np.ndarray) -> np.ndarray:

@@ -244,7 +244,7 @@ def normalise(R, K, maxshift, room=None, seed=None, nbits=None):
         if room is not None:
             ok = alu.compare(K(k - 1), room, K.f0())           # k - 1 < room
             f = alu.flag_and(f, ok)
-            room, _ = alu.sub_masked(f, room, K(k - 1), ok)     # room - (k-1) - 1
+            room = alu.sub_masked(f, room, K(k - 1), ok)     # room - (k-1) - 1
         A, known0 = left_step(f, A, known0, k, seed, K)
         flags.append(f)
     return list(A), flags, room
@@ -266,7 +266,7 @@ def normalise_room(R, e1, K, maxshift, borrow, nbits=None):
         tz = words.compare_chain(list(A[q:]), [K(1 << r)] + [K(0)] * (W - q - 1), borrow)
         ok = alu.compare(K(k), e1, tz)                      # k < e1 + tz: e1 >= k where tz
         f = alu.flag_and(tz, ok)
-        e1, _ = alu.sub_masked(f, e1, K(k - 1), f)   # e1 - (k-1) - 1 where f
+        e1 = alu.sub_masked(f, e1, K(k - 1), f)   # e1 - (k-1) - 1 where f
         A, known0 = left_step(f, A, known0, k, borrow, K)
     return list(A), e1
 
