@@ -35,9 +35,22 @@ class Packed(list):
     """Byte planes that are the low bytes of one lane-major little-endian unsigned array
     ``word`` (each plane a column view of it): the fused chains of ``fixedfloat.words`` and
     ``from_planes`` read ``word`` instead of the planes (one numpy pass for a whole chain).
-    Prefix slices stay packed; any other list operation gives a plain list of planes."""
+    Prefix slices stay packed; any other list operation gives a plain list of planes, and
+    one that changes the list in place drops ``word`` (None: read the planes)."""
 
     __slots__ = ("word",)
+
+    def _unpacking(name):
+        def method(self, *args):
+            self.word = None                    # the planes no longer are the word's bytes
+            return getattr(list, name)(self, *args)
+        method.__name__ = name
+        return method
+
+    for _name in ("__setitem__", "__delitem__", "__iadd__", "__imul__", "append", "extend",
+                  "insert", "pop", "remove", "reverse", "sort", "clear"):
+        locals()[_name] = _unpacking(_name)
+    del _name, _unpacking
 
     def __getitem__(self, i):
         if isinstance(i, slice) and i.start in (None, 0) and i.step in (None, 1):
@@ -62,7 +75,7 @@ def packed(word: np.ndarray, nbytes: int) -> "Packed | list":
 def word_of(planes, nbytes: int):
     """The unsigned integer value of the planes as uint64 (None unless ``planes`` is
     ``Packed`` with exactly ``nbytes`` planes); exact below 2**64."""
-    if not isinstance(planes, Packed) or len(planes) != nbytes:
+    if not isinstance(planes, Packed) or len(planes) != nbytes or planes.word is None:
         return None
     w = planes.word
     v = w.astype(np.uint64)
@@ -102,18 +115,19 @@ def from_planes(planes: list[np.ndarray], signed: bool) -> np.ndarray:
     n = len(planes)
     if n == 0:
         return np.zeros(0, dtype=np.int64)
-    if isinstance(planes, Packed) and n == planes.word.dtype.itemsize and n < 8:
-        w = planes.word                            # the word itself, read signed or not
+    w = planes.word if isinstance(planes, Packed) else None
+    if w is not None and n == w.dtype.itemsize and n < 8:
+        # the word itself, read signed or not
         return (w.view(w.dtype.str.replace("u", "i")) if signed else w).astype(np.int64)
-    if isinstance(planes, Packed) and n < 8:
+    if w is not None and n < 8:
         v = word_of(planes, n).view(np.int64)
         if signed:
             sh = np.int64(64 - 8 * n)
             v <<= sh
             v >>= sh
         return v
-    if isinstance(planes, Packed) and n == 8:
-        v = planes.word.astype(np.uint64, copy=False)
+    if w is not None and n == 8:
+        v = w.astype(np.uint64, copy=False)
         return v.view(np.int64) if signed else v
     if n <= 8:
         dt = _SWORD[n] if signed else _UWORD[n]

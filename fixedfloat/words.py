@@ -149,8 +149,7 @@ def add_chain(a: list, b: list, carry: np.ndarray, carry_out: bool = True
     added as integers in one pass (the same bytes and carry)."""
     alu.charge("add", len(a))
     n = len(a)
-    if not carry_out and isinstance(a, Packed) and isinstance(b, Packed) and n == len(b) \
-            and a.word.dtype == b.word.dtype and n <= a.word.dtype.itemsize:
+    if not carry_out and _same_words(a, b, n):
         x = a.word + b.word                        # modulo the word: the low n bytes exact
         if not alu.is_cleared_flag(carry):
             x += carry
@@ -167,6 +166,13 @@ def add_chain(a: list, b: list, carry: np.ndarray, carry_out: bool = True
         out.append(t.astype(U8))
         c = t >> 8
     return out, c.astype(U8)
+
+
+def _same_words(a: list, b: list, n: int) -> bool:
+    """Both ``n`` planes packed in words of one dtype holding at least ``n`` bytes."""
+    return (isinstance(a, Packed) and isinstance(b, Packed) and a.word is not None
+            and b.word is not None and n == len(b) and a.word.dtype == b.word.dtype
+            and n <= a.word.dtype.itemsize)
 
 
 def xor_word(a: list, b: np.ndarray) -> list:
@@ -236,8 +242,7 @@ def sub_chain(a: list, b: list, borrow: np.ndarray, borrow_out: bool = True
     most 7 bytes: one integer pass."""
     alu.charge("sub", min(len(a), len(b)))
     n = len(a)
-    if not borrow_out and isinstance(a, Packed) and isinstance(b, Packed) and n == len(b) \
-            and a.word.dtype == b.word.dtype and n <= a.word.dtype.itemsize:
+    if not borrow_out and _same_words(a, b, n):
         x = a.word - b.word                        # modulo the word: the low n bytes exact
         if not alu.is_cleared_flag(borrow):
             x -= borrow
