@@ -58,7 +58,7 @@ def region_mean_ms(repeat: int = 15) -> float:
     runs on fresh regions -- the frame's stage sums are means too, while
     bench_brick reports the best run."""
     import fixedfloat as ff
-    from pfman.compile_cli import compile_file
+    from pfman import compile_file
     from pfman.runtime import Shader
     from reports.table1 import CORPUS, LIGHTS
     from sim import Region
