@@ -20,15 +20,17 @@ from __future__ import annotations
 import numpy as np
 
 from .costs import MICRO_OP_CYCLES as _COST
-from .cycles import charge_micro
+from .cycles import _counters, _frames, charge_micro
 
 
 def charge(name: str, count: int = 1) -> None:
     """Charge ``count`` instructions of micro-op ``name`` (its cost-table entry
     each).  Every micro-op below charges through here, and so do the fused
     chains of ``fixedfloat.words`` (``count`` byte micro-ops computed in one
-    numpy pass): nothing else reads the cost table."""
-    charge_micro(name, count * _COST[name])
+    numpy pass): nothing else reads the cost table.  (With no counter and no
+    recording frame a charge reaches nobody: skipped here, a call saved.)"""
+    if _frames or _counters:
+        charge_micro(name, count * _COST[name])
 
 
 U8 = np.uint8
@@ -76,10 +78,10 @@ def add(a: np.ndarray, b: np.ndarray, carry: np.ndarray) -> tuple[np.ndarray, np
 def sub(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``a - b - borrow`` -> (low byte, borrow out: 1 if it went below 0)."""
     charge("sub")
-    t = a.astype(U16) + 0x100
+    t = a.astype(np.int16)
     t -= b
     t -= borrow
-    return t.astype(U8), (t < 0x100).astype(U8)
+    return t.astype(U8), (t < 0).view(U8)            # astype keeps the low byte
 
 
 def compare(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> np.ndarray:
@@ -92,6 +94,11 @@ def compare(a: np.ndarray, b: np.ndarray, borrow: np.ndarray) -> np.ndarray:
     if a.dtype == U8 and b.dtype == U8 and borrow.dtype == U8:
         if is_cleared_flag(borrow):
             return (a < b).view(U8)
+        zero = _CONST_CACHE.get((0, a.shape[0]))
+        if a is zero:                                # 0 < b, or b == 0 and the borrow
+            return ((b != a) | borrow.view(bool)).view(U8)
+        if b is zero:                                # a < 0 never
+            return ((a == b) & borrow.view(bool)).view(U8)
         return ((a < b) | ((a == b) & borrow.view(bool))).view(U8)
     return ((a.astype(I32) - b - borrow) < 0).astype(U8)
 
@@ -118,6 +125,8 @@ def not_(a: np.ndarray) -> np.ndarray:
 def sign(a: np.ndarray) -> np.ndarray:
     """0xFF where bit 7 of ``a`` is set, else 0x00 (arithmetic shift by 7)."""
     charge("sign")
+    if a.dtype == U8:
+        return (a.view(np.int8) >> np.int8(7)).view(U8)
     return _u8(-(a.astype(I32) >> 7))
 
 
@@ -129,6 +138,14 @@ def funnel(hi: np.ndarray, lo: np.ndarray, k: int) -> np.ndarray:
     if not 0 <= k <= 8:
         raise ValueError(f"funnel shift amount {k} outside 0..8")
     charge("funnel")
+    if hi.dtype == U8 and lo.dtype == U8:            # bytes: two shifts wrapping in uint8
+        if k == 0:
+            return lo.copy()
+        if k == 8:
+            return hi.copy()
+        out = lo >> U8(k)
+        out |= hi << U8(8 - k)
+        return out
     return _u8(((hi.astype(I32) << 8) | lo) >> k)
 
 
@@ -141,13 +158,13 @@ def select(flag: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def flag_from(cond: np.ndarray) -> np.ndarray:
     """Load the enable/carry flag from bit 0 of a byte."""
     charge("flag")
-    return (cond & 1).astype(U8)
+    return cond & U8(1) if cond.dtype == U8 else (cond & 1).astype(U8)
 
 
 def flag_not(f: np.ndarray) -> np.ndarray:
     """Invert a flag (flip the enable bits, as an ``else`` does)."""
     charge("flag")
-    return (f ^ 1).astype(U8)
+    return f ^ U8(1) if f.dtype == U8 else (f ^ 1).astype(U8)
 
 
 def flag_and(f: np.ndarray, g: np.ndarray) -> np.ndarray:
@@ -294,9 +311,13 @@ def sqrtstep(rem: np.ndarray, shift_in: np.ndarray, root: np.ndarray, root_below
 # 1 write on top of computing the new value.)  ``en`` is a flag (uint8 0/1).
 def _blend(en: np.ndarray, new: np.ndarray, old: np.ndarray) -> np.ndarray:
     """``new`` where ``en`` (0/1) is 1, else ``old`` (bytes; branch-free)."""
-    m = np.negative(en.astype(U8, copy=False))
-    old = old.astype(U8, copy=False)
-    return old ^ ((new.astype(U8, copy=False) ^ old) & m)
+    m = np.negative(en if en.dtype == U8 else en.astype(U8))
+    if old.dtype != U8:
+        old = old.astype(U8)
+    t = new ^ old if new.dtype == U8 else new.astype(U8) ^ old
+    t &= m
+    t ^= old
+    return t
 
 
 def move_masked(en: np.ndarray, src: np.ndarray, dst: np.ndarray) -> np.ndarray:
@@ -308,15 +329,25 @@ def move_masked(en: np.ndarray, src: np.ndarray, dst: np.ndarray) -> np.ndarray:
 def or_masked(en: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``a |= b`` in enabled lanes (a ``logic`` op: 2 reads + 1 write)."""
     charge("logic")
-    return _blend(en, a | b, a)
+    m = np.negative(en if en.dtype == U8 else en.astype(U8))
+    if b.dtype != U8:
+        b = b.astype(U8)
+    t = b & m                                     # a | b where enabled, a elsewhere
+    t |= a if a.dtype == U8 else a.astype(U8)
+    return t
 
 
 def sub_masked(en: np.ndarray, a: np.ndarray, b: np.ndarray, borrow: np.ndarray
-               ) -> tuple[np.ndarray, np.ndarray]:
-    """``a -= b + borrow`` in enabled lanes (a ``sub``); returns (byte, borrow out)."""
+               ) -> np.ndarray:
+    """``a -= b + borrow`` in enabled lanes (a ``sub``); returns the byte (the
+    borrow out is left unread: no program reads it)."""
     charge("sub")
+    if a.dtype == U8 and b.dtype == U8:
+        t = a - b                                    # modulo 256
+        t -= borrow
+        return _blend(en, t, a)
     t = a.astype(np.int16) - b - borrow
-    return _blend(en, t.astype(U8), a), (t < 0).view(U8)
+    return _blend(en, t.astype(U8), a)
 
 
 def random(plane: np.ndarray) -> np.ndarray:
@@ -365,6 +396,12 @@ def const_shared(value: int, lanes: int) -> np.ndarray:
     charge("const")
     return _shared(_CONST_CACHE, value & 0xFF, lanes)
 
+
+
+def const_zero(lanes: int):
+    """The shared constant byte 0 of ``const_shared(0, lanes)`` if it exists (None
+    otherwise), so fused chains can tell a constant-zero operand; no cycles."""
+    return _CONST_CACHE.get((0, lanes))
 
 
 def is_cleared_flag(f: np.ndarray) -> bool:

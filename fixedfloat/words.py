@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import alu
-from .byteplanes import from_planes, to_planes
+from .byteplanes import Packed, from_planes, packed, to_planes, word_of
 
 U8 = np.uint8
 U16 = np.uint16
@@ -76,10 +76,13 @@ class Consts:
         self._c: dict[int, np.ndarray] = {}
 
     def __call__(self, v: int) -> np.ndarray:
-        v &= 0xFF
-        if v not in self._c:
-            self._c[v] = alu.const_shared(v, self.lanes)
-        return self._c[v]
+        c = self._c.get(v)
+        if c is None:
+            c = self._c.get(v & 0xFF)
+            if c is None:
+                c = self._c[v & 0xFF] = alu.const_shared(v, self.lanes)
+            self._c[v] = c
+        return c
 
     def word(self, v: int, nbytes: int) -> list:
         return [self((v >> (8 * i)) & 0xFF) for i in range(nbytes)]
@@ -106,8 +109,7 @@ def shift1_masked_word(en: np.ndarray, word: list, carry_in: np.ndarray, left: b
     ``word`` (low byte first for a left shift, high byte first for a right
     shift; each 1 read + 1 write): returns (bytes, the bits that leave the last
     byte, for every lane)."""
-    rows, carry = shift1_masked_rows(en, np.stack([w.astype(U8, copy=False) for w in word]),
-                                     carry_in, left, bits)
+    rows, carry = shift1_masked_rows(en, _stacked(word), carry_in, left, bits)
     return list(rows), carry
 
 
@@ -116,13 +118,19 @@ def compare_chain(a: list, b: list, borrow: np.ndarray) -> np.ndarray:
     final borrow, i.e. 1 where the unsigned multi-byte ``a < b`` (or equal and
     ``borrow``)."""
     alu.charge("compare", len(a))
+    zero = alu.const_zero(a[0].shape[0]) if a else None
     if a and alu.is_cleared_flag(borrow):
         c = a[0] < b[0]                    # borrow-in 0: skip the equality term
         a, b = a[1:], b[1:]
     else:
         c = borrow.view(bool) if borrow.dtype == U8 else borrow.astype(bool)
     for x, y in zip(a, b):
-        c = (x < y) | ((x == y) & c)
+        if y is zero:                      # x < 0 never: borrow through where x == 0
+            c = (x == y) & c
+        elif x is zero:                    # 0 < y, or y == 0 and the borrow
+            c = (y != x) | c
+        else:
+            c = (x < y) | ((x == y) & c)
     return c.view(U8)
 
 
@@ -130,18 +138,41 @@ def select_word(flag: np.ndarray, a: list, b: list) -> list:
     """``select`` of each byte pair (``len(a)`` selects)."""
     alu.charge("select", len(a))
     m = np.negative(flag.astype(U8, copy=False))
-    return [y ^ ((x ^ y) & m) for x, y in zip(a, b)]
+    zero = alu.const_zero(m.shape[0])
+    return [x & m if y is zero else y ^ ((x ^ y) & m) for x, y in zip(a, b)]
 
 
-def add_chain(a: list, b: list, carry: np.ndarray) -> tuple[list, np.ndarray]:
-    """``add`` chained from the low byte up (``len(a)`` adds): (bytes, carry out)."""
+def add_chain(a: list, b: list, carry: np.ndarray, carry_out: bool = True
+              ) -> tuple[list, np.ndarray]:
+    """``add`` chained from the low byte up (``len(a)`` adds): (bytes, carry out; None
+    without ``carry_out``).  Packed operands (``byteplanes.Packed``) of at most 7 bytes are
+    added as integers in one pass (the same bytes and carry)."""
     alu.charge("add", len(a))
+    n = len(a)
+    if not carry_out and _same_words(a, b, n):
+        x = a.word + b.word                        # modulo the word: the low n bytes exact
+        if not alu.is_cleared_flag(carry):
+            x += carry
+        return packed(x, n), None
+    if 0 < n <= 7 and n == len(b):
+        x, y = word_of(a, n), word_of(b, n)
+        if x is not None and y is not None:
+            x += y
+            x += carry
+            return packed(x, n), (x >> np.uint64(8 * n)).astype(U8) if carry_out else None
     out, c = [], carry.astype(U16)
     for x, y in zip(a, b):
         t = x.astype(U16) + y + c
         out.append(t.astype(U8))
         c = t >> 8
     return out, c.astype(U8)
+
+
+def _same_words(a: list, b: list, n: int) -> bool:
+    """Both ``n`` planes packed in words of one dtype holding at least ``n`` bytes."""
+    return (isinstance(a, Packed) and isinstance(b, Packed) and a.word is not None
+            and b.word is not None and n == len(b) and a.word.dtype == b.word.dtype
+            and n <= a.word.dtype.itemsize)
 
 
 def xor_word(a: list, b: np.ndarray) -> list:
@@ -173,12 +204,11 @@ def shift1_masked_rows(en: np.ndarray, A: np.ndarray, carry_in: np.ndarray, left
         Y[0] |= cin
         carry = out[-1]
     else:
-        out = A & U8((1 << bits) - 1)
-        Y = A >> U8(bits)
         up = U8(1 << (8 - bits))
-        Y[:-1] |= out[1:] * up
+        Y = A >> U8(bits)
+        Y[:-1] |= A[1:] * up                  # each byte's low bits, moved to the top (wraps)
         Y[-1] |= cin * up
-        carry = out[0]
+        carry = A[0] & U8((1 << bits) - 1)
     m = np.negative(en.astype(U8, copy=False))
     Y ^= A
     Y &= m
@@ -205,10 +235,27 @@ def move_masked_rows(en: np.ndarray, S: np.ndarray, D: np.ndarray, rows) -> np.n
 
 
 
-def sub_chain(a: list, b: list, borrow: np.ndarray) -> tuple[list, np.ndarray]:
+def sub_chain(a: list, b: list, borrow: np.ndarray, borrow_out: bool = True
+              ) -> tuple[list, np.ndarray]:
     """``sub`` chained from the low byte up (one per byte pair): (bytes of
-    ``a - b - borrow``, borrow out)."""
+    ``a - b - borrow``, borrow out; None without ``borrow_out``).  Packed operands of at
+    most 7 bytes: one integer pass."""
     alu.charge("sub", min(len(a), len(b)))
+    n = len(a)
+    if not borrow_out and _same_words(a, b, n):
+        x = a.word - b.word                        # modulo the word: the low n bytes exact
+        if not alu.is_cleared_flag(borrow):
+            x -= borrow
+        return packed(x, n), None
+    if 0 < n <= 7 and n == len(b):
+        x, y = word_of(a, n), word_of(b, n)
+        if x is not None and y is not None:
+            t = x.view(np.int64)
+            t -= y.view(np.int64)
+            t -= borrow
+            bo = (t < 0).view(U8) if borrow_out else None
+            t &= np.int64((1 << (8 * n)) - 1)
+            return packed(t.view(np.uint64), n), bo
     out, c = [], borrow.astype(np.int16)
     for x, y in zip(a, b):
         t = x.astype(np.int16) - y - c
@@ -321,7 +368,15 @@ def bit_flag(x: np.ndarray, j: int, k: Consts) -> np.ndarray:
 def as_rows(word: list, k: Consts) -> tuple[np.ndarray, list]:
     """A byte list as a 2-D array (bytes x lanes) for the ``*_rows`` chains,
     and which rows are the constant 0."""
-    return np.stack([w.astype(U8, copy=False) for w in word]), [w is k(0) for w in word]
+    return _stacked(word), [w is k(0) for w in word]
+
+
+def _stacked(word: list) -> np.ndarray:
+    """The bytes of ``word`` as the rows of a new 2-D uint8 array."""
+    out = np.empty((len(word), word[0].shape[0]), U8)
+    for i, w in enumerate(word):
+        out[i] = w
+    return out
 
 
 def lt_pow2(a: list, t: int, k: Consts) -> np.ndarray:
@@ -353,14 +408,14 @@ def extend(w: Word, nbytes: int, k: Consts) -> Word:
 def add(a: Word, b: Word, nbytes: int, k: Consts, signed: bool = True) -> Word:
     """``a + b`` modulo ``256**nbytes``."""
     a, b = extend(a, nbytes, k), extend(b, nbytes, k)
-    out, _ = add_chain(a.b, b.b, alu.flag_const(0, a.lanes))
+    out, _ = add_chain(a.b, b.b, alu.flag_set(0, a.lanes), carry_out=False)
     return Word(out, signed)
 
 
 def sub(a: Word, b: Word, nbytes: int, k: Consts, signed: bool = True) -> Word:
     """``a - b`` modulo ``256**nbytes``."""
     a, b = extend(a, nbytes, k), extend(b, nbytes, k)
-    out, _ = sub_chain(a.b, b.b, alu.flag_const(0, a.lanes))
+    out, _ = sub_chain(a.b, b.b, alu.flag_set(0, a.lanes), borrow_out=False)
     return Word(out, signed)
 
 
