@@ -322,10 +322,42 @@ def mul(a, fa, b, fb, out):
     corners = [x * y for x in (fa.min_raw, fa.max_raw) for y in (fb.min_raw, fb.max_raw)]
     lo, hi = min(corners), max(corners)
     kind = _kind(lo, hi)
+    s = fa.exp + fb.exp - out.exp
+    if a.dtype == I64 and b.dtype == I64 and 0 <= s <= 63 and \
+            (kind == "i64" or s + out.size <= 64):
+        fits = kind == "i64" and out.min_raw <= lo >> s and hi >> s <= out.max_raw
+        return _mul_words(a, b, s, None if fits else out)
     if kind == "i64" and a.dtype != U64 and b.dtype != U64:
         return finish(a.astype(I64, copy=False) * b.astype(I64, copy=False), lo, hi,
                       fa.exp + fb.exp, out, fresh=True)
     return chunked(lambda x, y: finish(W.mul(x, y), lo, hi, fa.exp + fb.exp, out), a, b)
+
+
+def _mul_words(a: np.ndarray, b: np.ndarray, s: int, wrap_to: FixedFormat | None) -> np.ndarray:
+    """floor(a * b / 2**s) of int64 raws, wrapped into ``wrap_to`` (None: the caller knows it
+    fits), computed in place in the result, CHUNK lanes at a time (in cache).  Exact where
+    the product fits int64; otherwise numpy's product is a * b mod 2**64, which is enough
+    when s + size <= 64: floor(P / 2**s) mod 2**size depends only on P mod 2**(s + size)."""
+    res = np.empty(len(a), I64)
+    sh = I64(s)
+    if wrap_to is not None and wrap_to.signed and s + wrap_to.size == 64:
+        wrap_to = None                          # the arithmetic shift leaves `size` signed bits
+    top = None if wrap_to is None or wrap_to.size >= 64 else I64(64 - wrap_to.size)
+    mask = None if top is None or wrap_to.signed else I64((1 << wrap_to.size) - 1)
+    with np.errstate(over="ignore"):
+        for lo in range(0, len(a), CHUNK):
+            p = np.multiply(a[lo:lo + CHUNK], b[lo:lo + CHUNK], out=res[lo:lo + CHUNK])
+            if s:
+                p >>= sh
+            if top is not None:
+                if mask is not None:
+                    p &= mask
+                else:
+                    p <<= top                   # the low `size` bits at the top,
+                    p >>= top                   # sign-extended back down
+    if wrap_to is not None and wrap_to.size == 64 and not wrap_to.signed:
+        return res.view(U64)
+    return res
 
 
 def _magnitude(x: np.ndarray) -> np.ndarray:

@@ -52,3 +52,20 @@ def test_truncating_wrapping_casts(fa):
     for out in OUTS + [(64, fa[1] + 40, F_), (64, fa[1] - 1, T_)]:
         o, ref = R.unary(R.op_cast, xs, fa, out, "down", "wrap")
         check(a.cast(ff.FixedFormat(*out)), o, ref, f"cast {fa} -> {out}", xs)
+
+
+# Products past int64 whose kept bits are all below 2**64 (s + size <= 64 for the shift s =
+# ea + eb - out.exp): the fast engine takes numpy's product modulo 2**64 there
+# (fixed_fast._mul_words) instead of two limbs.
+WORD_PRODUCTS = [((48, 16, T_), (48, 16, T_), (48, 16, T_)), ((40, 20, T_), (40, 30, F_), (14, 0, T_)),
+                 ((63, 10, T_), (63, 10, T_), (44, 0, F_)), ((32, 0, F_), (48, 8, T_), (56, 8, T_)),
+                 ((60, 30, T_), (60, 30, T_), (4, 60, T_)), ((50, 0, T_), (50, 0, T_), (64, 0, T_))]
+
+
+@pytest.mark.parametrize("fa,fb,out", WORD_PRODUCTS, ids=str)
+def test_products_kept_modulo_2_64(fa, fb, out):
+    rng = random.Random(hash((fa, fb, out)) & 0xFFFFF)
+    xs, ys = raws(fa, rng), raws(fb, rng)
+    o, ref = R.binary(R.op_mul, xs, fa, ys, fb, out)
+    check(ff.mul(fx(xs, fa), fx(ys, fb), out=ff.FixedFormat(*out)), o, ref,
+          f"mul({fa}, {fb}) -> {out}", xs, ys)
