@@ -419,7 +419,25 @@ def _native_frexp(bits, fmt: FloatFormat):
     return m, e.astype(I64)
 
 
+#: modes that round every |v| < 1/2 to 0 (the nearest modes, and toward zero)
+_TINY_TO_ZERO = ("half_even", "half_up", "half_away", "zero")
+
+
+def _ftz_matters_to_fixed(src: FloatFormat, out: FixedFormat, mode: str) -> bool:
+    """Whether flushing subnormal inputs can change a conversion to ``out``: not where
+    |subnormal * 2**out.exp| < 2**(emin + exp) <= 1/2 rounds to 0 anyway (raws have no -0)."""
+    return not (mode in _TINY_TO_ZERO and src.emin + out.exp <= -1)
+
+
+def _ftz_matters_from_fixed(src: FixedFormat, dst: FloatFormat) -> bool:
+    """Whether flush-to-zero can change a conversion from ``src``: not where every nonzero
+    value, at least 2**-src.exp, is a normal number of ``dst`` (rounding cannot go below the
+    normal 2**emin from above it)."""
+    return src.exp > -dst.emin
+
+
 def _fast_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
+    ftz = ftz and _ftz_matters_to_fixed(src, out, mode)
     # (the native paths redo some lanes on their own: not with per-lane random numbers)
     if abs(out.exp) <= _EXP_LIMIT and not R.needs_random(mode):
         with np.errstate(all="ignore"):
@@ -428,6 +446,7 @@ def _fast_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz
 
 
 def _fast_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
+    ftz = ftz and _ftz_matters_from_fixed(src, dst)
     if abs(src.exp) > _EXP_LIMIT:
         return _int_from_fixed(raw, src, dst, mode, ftz)
     if dst in _NATIVE and not R.needs_random(mode) and (dst == FLOAT64 or mode == "half_even"):

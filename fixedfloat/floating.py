@@ -52,6 +52,7 @@ import numpy as np
 
 from . import float_carrier as _carrier
 from . import float_fast as _fast
+from . import float_native_ftz as _native_ftz
 from . import float_microcode as _mc
 from .engine import dispatch
 from .float_format import BFLOAT16, FLOAT16, FLOAT32, FLOAT64, FloatFormat
@@ -229,6 +230,8 @@ class Float(HostArray):
         ft = None if ftz else _NATIVE.get(fmt)
         if ft is not None:       # IEEE comparisons of the CPU (NaN unordered, -0 == +0)
             fa = lambda p, q: _NP_CMP[op](p.view(ft), q.view(ft))
+        elif fmt in _native_ftz.FORMATS and a.bits.dtype == b.bits.dtype:   # and with ftz
+            fa = lambda p, q: _native_ftz.compare(p, q, fmt, op)
         else:                    # the same, exactly, on carrier values (float_carrier)
             fa = lambda p, q: _carrier.compare(*_flat(p, q), fmt, op, ftz)
         out = dispatch("float.cmp", (fmt, op, ftz),
@@ -307,8 +310,9 @@ def _binary(op, a: Float, b: Float) -> Float:
         def fa(p, q):
             with np.errstate(all="ignore"):
                 return _NP_BIN[op](p.view(ft), q.view(ft)).view(p.dtype)
-    elif op == "mul" and ftz and fmt == FLOAT32 and mode == "half_even" and pa.dtype == pb.dtype:
-        fa = _ftz_mul32
+    elif ftz and mode == "half_even" and fmt in _native_ftz.FORMATS and pa.dtype == pb.dtype:
+        def fa(p, q):
+            return _native_ftz.binary(op, p, q, fmt)
     else:
         def fa(p, q):
             x, y = _flat(p, q)
@@ -316,34 +320,6 @@ def _binary(op, a: Float, b: Float) -> Float:
 
     out = dispatch(_LABEL[op], (fmt, mode, ftz), mc, fa, (pa, pb), _DUMMY2)
     return _wrap(out, shape, fmt, pa.dtype)
-
-
-#: 2^-126 - 2^-151: the smallest magnitude that rounds (24 bits, unbounded exponent, nearest
-#: even) to a normal binary32; anything below it is flushed by flush-to-zero.
-_FTZ32_KEEP = 2.0 ** -126 - 2.0 ** -151
-_TINY32 = np.float32(2.0 ** -126)
-
-
-def _ftz_mul32(p, q):
-    """binary32 nearest-even multiply with flush-to-zero, natively: the same bits as
-    ``float_fast.mul(..., ftz=True)`` (tests/float/test_float.py checks it against that
-    integer path).  Subnormal operands read as signed zeros; the product of two binary32
-    values is exact in float64 (<= 48 significant bits, exponent >= -252), so one
-    float64 -> float32 conversion is the single rounding; a result that rounds, with an
-    unbounded exponent, below 2^-126 is flushed to a signed zero.  For |product| in
-    [_FTZ32_KEEP, 2^-126) both roundings give 2^-126, so the conversion is right there too.
-    NaNs: float32 -> float64 -> float32 keeps the payload and x86 keeps the first NaN
-    operand, as the float32 multiply does; invalid (0 * inf) gives the default NaN."""
-    with np.errstate(all="ignore"):
-        x, y = p.view(np.float32), q.view(np.float32)
-        x, y = (np.where(t, np.copysign(np.float32(0), v), v) if t.any() else v
-                for v, t in ((x, np.abs(x) < _TINY32), (y, np.abs(y) < _TINY32)))
-        prod = x.astype(np.float64) * y.astype(np.float64)
-        r = prod.astype(np.float32)
-        tiny = np.abs(prod) < _FTZ32_KEEP
-        if tiny.any():                          # (the where only where some lane needs it)
-            r = np.where(tiny, np.copysign(np.float32(0), r), r)
-    return r.view(p.dtype)
 
 
 _LABEL = {op: "float." + op for op in ("add", "sub", "mul", "div")}
@@ -387,6 +363,8 @@ def _unary(op, a: Float, mode=None) -> Float:
         def fa(p):
             with np.errstate(all="ignore"):
                 return np.sqrt(p.view(ft)).view(dt)
+    elif op == "sqrt" and ftz and mode == "half_even" and fmt in _native_ftz.FORMATS:
+        fa = lambda p: _native_ftz.sqrt(p, fmt)
     elif op == "rint" and not ftz and fmt in _NATIVE and mode in _NP_RINT:
         def fa(p):
             with np.errstate(all="ignore"):

@@ -1,0 +1,113 @@
+"""binary32 and binary64 in nearest-even with flush-to-zero on the CPU's own arithmetic: the
+fast engine's shortcut for ``Float`` + - * / sqrt and comparisons (``floating`` calls it).
+
+Flush-to-zero means what ``float_fast``'s integer path does (``round_pack`` with
+``ftz=True``, the statement tests/float/test_native_ftz.py checks these against bit for bit):
+subnormal operands read as zeros of their sign, and a result whose rounding with an unbounded
+exponent lies below 2**emin is a zero of its sign.  Why the CPU's result is that, per op:
+
+* ``+ -``: with the operands flushed, a sum below 2**emin in magnitude is exact (both
+  operands are multiples of the smallest subnormal), so the CPU's subnormal result is the
+  exact value, and it is flushed.  Elsewhere the CPU rounds as with an unbounded exponent.
+* ``* /``: where the CPU's result is above 2**emin in magnitude the exact value is too
+  (rounding is monotone), so both roundings agree.  A zero result means the exact value is
+  at most half the smallest subnormal: flushed either way, with the same sign.  The lanes in
+  (0, 2**emin] (subnormal, or 2**emin itself, which the exact value may have reached from just
+  below) are recomputed by the integer path.
+* ``sqrt``: the operand flushed; the root of a normal number is normal.
+* comparisons: nothing lies between a subnormal and a normal number but the zero, so a
+  subnormal operand compares with a normal one (or an infinity or NaN) as its zero does; only
+  where both are subnormal or zero does the flush change the answer: then they are equal.
+
+NaNs follow the CPU's rule (the first NaN operand, quieted; the default NaN when invalid), as
+on the native paths without flush-to-zero.  Operands are the stored encodings (uint32 or
+uint64, numpy broadcasting); results keep that dtype.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from . import float_fast
+from .float_format import FLOAT32, FLOAT64, FloatFormat
+
+__all__ = ["FORMATS", "binary", "sqrt", "compare"]
+
+#: the formats this module computes, and their numpy float types
+FORMATS = {FLOAT32: np.float32, FLOAT64: np.float64}
+_UFUNC = {"add": np.add, "sub": np.subtract, "mul": np.multiply, "div": np.divide}
+_CMP = {"lt": np.less, "le": np.less_equal, "gt": np.greater, "ge": np.greater_equal,
+        "eq": np.equal, "ne": np.not_equal}
+
+
+def _magnitude_in(bits: np.ndarray, fmt: FloatFormat, top: int, scratch=None) -> np.ndarray:
+    """Lanes whose magnitude encoding is in [1, top]: 2 * encoding - 2 (the sign shifted out,
+    0 wrapped to the largest word) below 2 * top (written into ``scratch`` if given)."""
+    dt = bits.dtype.type
+    t = np.left_shift(bits, dt(1), out=scratch)
+    t -= dt(2)
+    return t < dt(2 * top)
+
+
+def _any_in(bits: np.ndarray, fmt: FloatFormat, top: int, scratch) -> bool:
+    """Whether some lane's magnitude encoding is in [1, top] (one shift, one subtraction and
+    a minimum in ``scratch``: cheaper than forming the mask when, as usual, none is)."""
+    dt = bits.dtype.type
+    if bits.size == 0:
+        return False
+    t = np.left_shift(bits, dt(1), out=scratch)
+    t -= dt(2)
+    return bool(t.min() < dt(2 * top))
+
+
+def _flush(bits: np.ndarray, fmt: FloatFormat, scratch=None) -> np.ndarray:
+    """Subnormal encodings replaced by zeros of their sign (``bits`` itself if there are none)."""
+    top = (1 << fmt.man_bits) - 1
+    if scratch is None or scratch.shape != bits.shape:
+        scratch = np.empty(bits.shape, bits.dtype)
+    if not _any_in(bits, fmt, top, scratch):
+        return bits
+    return np.where(_magnitude_in(bits, fmt, top, scratch), bits & bits.dtype.type(fmt.sign_bit),
+                    bits)
+
+
+def binary(op: str, p: np.ndarray, q: np.ndarray, fmt: FloatFormat) -> np.ndarray:
+    """``op`` ("add", "sub", "mul", "div") of encodings ``p``, ``q`` (module docstring)."""
+    ft, dt = FORMATS[fmt], p.dtype.type
+    scratch = np.empty(np.broadcast_shapes(p.shape, q.shape), p.dtype)
+    with np.errstate(all="ignore"):
+        r = _UFUNC[op](_flush(p, fmt, scratch).view(ft), _flush(q, fmt, scratch).view(ft))
+    r = r.view(p.dtype)
+    if op in ("add", "sub"):
+        return _flush(r, fmt, scratch)
+    top = 1 << fmt.man_bits                                   # (0, 2**emin]
+    if _any_in(r, fmt, top, scratch):
+        idx = np.flatnonzero(_magnitude_in(r, fmt, top, scratch))
+        a, b = (np.broadcast_to(x, r.shape).reshape(-1)[idx].astype(np.uint64) for x in (p, q))
+        r.reshape(-1)[idx] = float_fast.mul(a, b, fmt, "half_even", True, "int") \
+            .astype(dt) if op == "mul" else \
+            float_fast.div(a, b, fmt, "half_even", True, "int").astype(dt)
+    return r
+
+
+def sqrt(p: np.ndarray, fmt: FloatFormat) -> np.ndarray:
+    """Square root of encodings ``p`` (module docstring)."""
+    with np.errstate(all="ignore"):
+        return np.sqrt(_flush(p, fmt).view(FORMATS[fmt])).view(p.dtype)
+
+
+def compare(p: np.ndarray, q: np.ndarray, fmt: FloatFormat, op: str) -> np.ndarray:
+    """IEEE comparison ``op`` ("lt", "le", "gt", "ge", "eq", "ne") of encodings with their
+    subnormals read as zeros (module docstring)."""
+    ft, dt = FORMATS[fmt], p.dtype.type
+    with np.errstate(all="ignore"):
+        r = _CMP[op](p.view(ft), q.view(ft))
+    either = np.bitwise_or(p, q)
+    either <<= dt(1)                        # the sign shifted out: below 2**(m+1) where both
+    tiny = dt(1 << (fmt.man_bits + 1))      # exponent fields are zero
+    if either.size == 0 or either.min() >= tiny:
+        return r
+    if op in ("lt", "gt", "ne"):            # both subnormal or zero: equal
+        r &= either >= tiny
+    else:
+        r |= either < tiny
+    return r
