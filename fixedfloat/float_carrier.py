@@ -33,6 +33,12 @@ rounding of a carrier value is the correctly rounded result (``plan`` picks the 
 * **p = pc** (binary32 in float32, binary64 in float64; plan "adjust"): the residual's sign
   (and, for + and *, whether it is exactly half an ulp) moves the carrier's nearest result to
   the neighbour the mode wants.
+* **The CPU rounds in the direction** (plan "hw", for "zero", "down" and "up" where
+  ``fpu_rounding.available()``): the carrier op rounded by the FPU toward zero, -inf or +inf,
+  then once more in the same direction to the format, whose numbers (subnormals included) are
+  all carrier numbers: rounding twice in one direction on nested grids is rounding once (the
+  carrier value lies between the exact value and its rounding to the format).  Where the FPU
+  cannot, the plans above give the same bits.
 
 A result in the format's normal range is normal in the carrier (a carrier with as many
 exponent bits has the same normal range), so the carrier rounds it with its full
@@ -46,6 +52,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from . import fpu_rounding
 from . import rounding as R
 from .float_format import FLOAT32, FLOAT64, FloatFormat
 
@@ -91,7 +98,7 @@ class Plan:
     the carrier's precision: the residual decides the neighbour) or None."""
 
     carrier: Carrier
-    residual: str | None = None
+    residual: str | None = None     # or "hw": the FPU rounds in the mode's direction
 
     @property
     def name(self) -> str:
@@ -132,17 +139,24 @@ def _safe(op: str, fmt: FloatFormat, C: Carrier, mode: str) -> bool:
     return margin is not None and C.precision - 2 * fmt.precision >= margin
 
 
-@lru_cache(maxsize=None)
 def plan(op: str, fmt: FloatFormat, mode: str) -> Plan | None:
     """The carrier plan for ``op`` (+ - * / sqrt) of ``fmt`` in ``mode``, or None (the
     integer path; also for any other op)."""
+    return _plan(op, fmt, mode, fpu_rounding.available())
+
+
+@lru_cache(maxsize=None)
+def _plan(op: str, fmt: FloatFormat, mode: str, fpu: bool) -> Plan | None:
     op = "add" if op == "sub" else op
     if op not in _MARGIN:
         return None
     group = _group(mode)
-    for C in (F32, F64):                          # no residual at all
-        if _fits(fmt, C) and _safe(op, fmt, C, mode):
+    fitting = [C for C in (F32, F64) if _fits(fmt, C)]
+    for C in fitting:                             # no residual at all (float32 first; the FPU
+        if _safe(op, fmt, C, mode):               # rounding in float32 before float64)
             return Plan(C)
+        if fpu and mode in fpu_rounding.MODES:    # the FPU rounds in the direction
+            return Plan(C, "hw")
     for C in (F32, F64):                          # a residual (float32: TwoSum only)
         if not _fits(fmt, C) or (C is F32 and op != "add"):
             continue
@@ -156,8 +170,10 @@ def plan(op: str, fmt: FloatFormat, mode: str) -> Plan | None:
 
 # == decode =====================================================================================
 @lru_cache(maxsize=None)
-def _decoder(fmt: FloatFormat, C: Carrier):
-    """bits -> a new array of their exact carrier values (see ``decode``)."""
+def _decoder(fmt: FloatFormat, C: Carrier, scaled: bool = True):
+    """bits -> a new array of their exact carrier values (see ``decode``); ``scaled=False``:
+    of those values times 2**(bias - carrier bias) (exact, even for subnormals: the same
+    order and equalities, for comparisons), one multiplication fewer."""
     ut, it, ft = C.utype, C.itype, C.ftype
     if fmt == C.fmt:
         return lambda bits: bits.astype(ut).view(ft)
@@ -190,7 +206,8 @@ def _decoder(fmt: FloatFormat, C: Carrier):
         v >>= sd
         u &= keep
         x = u.view(ft)
-        x *= scale
+        if scaled:
+            x *= scale
         return x
     return dec
 
@@ -200,6 +217,18 @@ def decode(bits: np.ndarray, fmt: FloatFormat, C: Carrier) -> np.ndarray:
     decode to infinities and NaNs when the carrier has as many exponent bits as ``fmt``,
     else to finite values beyond every finite one (``special_inputs`` flags them)."""
     return _decoder(fmt, C)(bits)
+
+
+def any_magnitude_in(bits: np.ndarray, fmt: FloatFormat, top: int, scratch=None) -> bool:
+    """Whether some encoding's magnitude field is in [1, top] (``top = 2**m - 1``: some
+    operand is subnormal): a mask, a subtraction (0 wraps to the largest word) and a minimum,
+    in ``scratch`` if given -- cheaper than forming the lanes' mask when, as usual, none is."""
+    if bits.size == 0:
+        return False
+    dt = bits.dtype.type
+    t = np.bitwise_and(bits, dt(fmt.sign_bit - 1), out=scratch)
+    t -= dt(1)
+    return bool(t.min() < dt(top))
 
 
 def special_inputs(bits: np.ndarray, fmt: FloatFormat) -> np.ndarray:
@@ -300,13 +329,19 @@ def _encoder(fmt: FloatFormat, C: Carrier, mode: str, tiny_check: bool):
     mag_mask = ut((1 << sign_at) - 1)
     rebias = ut((C.fmt.bias - fmt.bias) << m)
     lo, span = ut(1 << m), ut((fmt.exp_mask - 1) << m)
-    tiny_bits = ut(int(np.array(2.0 ** fmt.emin, C.ftype).view(ut)))
+    # values at most 2**emin: where the carrier rounds on its own subnormal grid in a directed
+    # mode ("hw"), a value below 2**emin can come out as 2**emin itself
+    tiny_bits = ut(int(np.array(2.0 ** fmt.emin, C.ftype).view(ut)) + 1)
     abs_mask = ut((1 << (C.width - 1)) - 1)
     s_sign, s_back = ut(sign_at), ut(W - 1)
     in_place = rebias == 0 and sign_at == W - 1 and fmt.bits_dtype == ut
 
     def enc(U, out, rnd):
-        tiny = np.bitwise_and(U, abs_mask) < tiny_bits if tiny_check else None
+        tiny = None
+        if tiny_check and U.size:
+            m = np.bitwise_and(U, abs_mask)
+            if m.min() < tiny_bits:
+                tiny = m < tiny_bits
         q = rnd_fn(U, rnd, out if in_place else U)
         mag = q & mag_mask
         if rebias:
@@ -327,7 +362,7 @@ def _encoder(fmt: FloatFormat, C: Carrier, mode: str, tiny_check: bool):
 
 
 def _tiny_check(fmt: FloatFormat, C: Carrier, mode: str, ftz: bool, exact: bool = False) -> bool:
-    """Whether ``encode`` must hand back values below 2**emin before rounding: where a carrier
+    """Whether ``encode`` must hand back values of at most 2**emin before rounding: where a carrier
     with the format's exponent range holds an inexact value as its own subnormal (rounded on
     a coarser grid), or rounds an exact one on the subnormal grid where flush-to-zero wants the
     unbounded-exponent one; and for stochastic rounding, whose subnormal grid is not the
@@ -342,7 +377,7 @@ def encode(U: np.ndarray, fmt: FloatFormat, C: Carrier, mode: str, random=None,
     docstring; overwritten) rounded to ``fmt`` in ``mode``.  Returns (encodings in
     ``fmt.bits_dtype``, lanes not done: the result is not a normal finite number of
     ``fmt``).  ``random``: the lanes' numbers for "stochastic"; ``tiny_check``: also hand
-    back values below 2**emin before rounding."""
+    back values of at most 2**emin before rounding."""
     out = np.empty(len(U), fmt.bits_dtype)
     bad = _encoder(fmt, C, mode, tiny_check)(U, out, random)
     return out, bad
@@ -448,36 +483,36 @@ def _kernel(op: str, fmt: FloatFormat, mode: str, ftz: bool, P: Plan):
     check_inputs = fmt.exp_bits < C.fmt.exp_bits
     inf, emin = fmt.bits_dtype(fmt.inf_bits), C.ftype(2.0 ** fmt.emin)
     base = "add" if op == "sub" else op
-    enc = _encoder(fmt, C, mode, _tiny_check(fmt, C, mode, ftz, exact=base == "add"))
+    hw = P.residual == "hw"
+    residual = None if hw else P.residual
+    # (the FPU's subnormal results are rounded in the mode's direction on a grid that holds
+    # the format's: as good as exact unless flush-to-zero wants the unbounded exponent)
+    enc = _encoder(fmt, C, mode, _tiny_check(fmt, C, mode, ftz, exact=base == "add" or hw))
     ufunc = _UFUNC.get(op)
-    want_tie = P.residual == "adjust" and mode in ("half_up", "half_away") and base in ("add", "mul")
+    want_tie = residual == "adjust" and mode in ("half_up", "half_away") and base in ("add", "mul")
     # Dekker's errors may underflow, and the half-ulp test needs a normal ulp, below
     # C.eft_floor (TwoSum is exact everywhere): in formats whose range reaches there
     floor_check = fmt.emin < C.fmt.emin + C.precision and (base != "add" or want_tie)
     floor = C.ftype(C.eft_floor)
 
     # binary32 / binary64 operands are read as views unless the kernel writes them
-    writes = ftz or (op == "sub" and P.residual is not None)
-    view = fmt == C.fmt and not writes
+    view = fmt == C.fmt and not (op == "sub" and residual is not None)
+    sub_top = (1 << fmt.man_bits) - 1
 
     def operand(bits):
-        if view and bits.dtype == C.utype:
-            return bits.view(C.ftype)
-        x = dec(bits)
-        if ftz:
-            np.multiply(x, np.abs(x) >= emin, out=x)
+        x = bits.view(C.ftype) if view and bits.dtype == C.utype else dec(bits)
+        if ftz and any_magnitude_in(bits, fmt, sub_top):   # subnormals read as zeros
+            x = x * (np.abs(x) >= emin)
         return x
 
     def kernel(a, b, out, rnd):
         with np.errstate(all="ignore"):
             x = operand(a)
-            if op == "sqrt":
-                y, r = None, np.sqrt(x)
-            else:
-                y = operand(b)
-                r = ufunc(x, y)
+            y = None if op == "sqrt" else operand(b)
+            fn, args = (np.sqrt, (x,)) if op == "sqrt" else (ufunc, (x, y))
+            r = fpu_rounding.rounded(mode, fn, *args) if hw else fn(*args)
             special = None
-            if P.residual is not None:
+            if residual is not None:
                 if base == "add":
                     if op == "sub":
                         np.negative(y, out=y)
@@ -500,7 +535,7 @@ def _kernel(op: str, fmt: FloatFormat, mode: str, ftz: bool, P: Plan):
                     special |= np.abs(prod) < floor
                 U = r.view(C.utype)
                 tie = _is_half_ulp(U, e, C) if want_tie else None
-                U = _adjust(U, inexact, neg, tie, "odd" if P.residual == "ro" else mode, C)
+                U = _adjust(U, inexact, neg, tie, "odd" if residual == "ro" else mode, C)
             else:
                 U = r.view(C.utype)
         bad = enc(U, out, rnd)
@@ -588,27 +623,36 @@ def compare_carrier(fmt: FloatFormat) -> Carrier:
 
 def compare(a, b, fmt: FloatFormat, op: str, ftz: bool = False) -> np.ndarray:
     """IEEE comparison ``op`` ("lt", "le", "gt", "ge", "eq", "ne") of encodings: the
-    carrier's own (NaN unordered, -0 == +0) on their exact values."""
+    carrier's own (NaN unordered, -0 == +0) on their exact values scaled by one power of
+    two.  Flush-to-zero changes an answer only where both operands are subnormal or zero
+    (nothing lies between a subnormal and a normal number but the zero): they are equal."""
     C = compare_carrier(fmt)
-    dec, cmp = _decoder(fmt, C), _COMPARE[op]
-    emin = C.ftype(2.0 ** fmt.emin)
-    mag, inf = a.dtype.type(fmt.sign_bit - 1), a.dtype.type(fmt.inf_bits)
+    dec, cmp = _decoder(fmt, C, scaled=False), _COMPARE[op]
+    dt = a.dtype.type
+    mag, inf = dt(fmt.sign_bit - 1), dt(fmt.inf_bits)
     narrow = fmt.exp_bits < C.fmt.exp_bits          # NaN encodings decode to numbers
+    equal_is_true = op in ("le", "ge", "eq")
 
     def kernel(x, y, out, rnd):
         with np.errstate(all="ignore"):
-            u, w = dec(x), dec(y)
-            if ftz:
-                np.multiply(u, np.abs(u) >= emin, out=u)
-                np.multiply(w, np.abs(w) >= emin, out=w)
-            cmp(u, w, out=out)
-        if narrow:
-            nan = (x & mag) > inf
-            nan |= (y & mag) > inf
-            if op == "ne":
-                out |= nan
-            else:
-                out &= ~nan
+            cmp(dec(x), dec(y), out=out)
+        if ftz and x.size:
+            e = np.bitwise_or(x, y)
+            e &= inf                                 # zero where both exponent fields are
+            if e.min() == 0:
+                if equal_is_true:
+                    out |= e == 0
+                else:
+                    out &= e != 0
+        if narrow and x.size:
+            mx, my = x & mag, y & mag
+            if max(mx.max(), my.max()) > inf:
+                nan = mx > inf
+                nan |= my > inf
+                if op == "ne":
+                    out |= nan
+                else:
+                    out &= ~nan
         return None
 
     out = np.empty(len(a), bool)

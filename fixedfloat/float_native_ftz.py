@@ -28,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import float_fast
+from .float_carrier import any_magnitude_in
 from .float_format import FLOAT32, FLOAT64, FloatFormat
 
 __all__ = ["FORMATS", "binary", "sqrt", "compare"]
@@ -48,23 +49,12 @@ def _magnitude_in(bits: np.ndarray, fmt: FloatFormat, top: int, scratch=None) ->
     return t < dt(2 * top)
 
 
-def _any_in(bits: np.ndarray, fmt: FloatFormat, top: int, scratch) -> bool:
-    """Whether some lane's magnitude encoding is in [1, top] (one shift, one subtraction and
-    a minimum in ``scratch``: cheaper than forming the mask when, as usual, none is)."""
-    dt = bits.dtype.type
-    if bits.size == 0:
-        return False
-    t = np.left_shift(bits, dt(1), out=scratch)
-    t -= dt(2)
-    return bool(t.min() < dt(2 * top))
-
-
 def _flush(bits: np.ndarray, fmt: FloatFormat, scratch=None) -> np.ndarray:
     """Subnormal encodings replaced by zeros of their sign (``bits`` itself if there are none)."""
     top = (1 << fmt.man_bits) - 1
     if scratch is None or scratch.shape != bits.shape:
         scratch = np.empty(bits.shape, bits.dtype)
-    if not _any_in(bits, fmt, top, scratch):
+    if not any_magnitude_in(bits, fmt, top, scratch):
         return bits
     return np.where(_magnitude_in(bits, fmt, top, scratch), bits & bits.dtype.type(fmt.sign_bit),
                     bits)
@@ -80,7 +70,7 @@ def binary(op: str, p: np.ndarray, q: np.ndarray, fmt: FloatFormat) -> np.ndarra
     if op in ("add", "sub"):
         return _flush(r, fmt, scratch)
     top = 1 << fmt.man_bits                                   # (0, 2**emin]
-    if _any_in(r, fmt, top, scratch):
+    if any_magnitude_in(r, fmt, top, scratch):
         idx = np.flatnonzero(_magnitude_in(r, fmt, top, scratch))
         a, b = (np.broadcast_to(x, r.shape).reshape(-1)[idx].astype(np.uint64) for x in (p, q))
         r.reshape(-1)[idx] = float_fast.mul(a, b, fmt, "half_even", True, "int") \

@@ -1,8 +1,9 @@
 """The fast engine's carrier paths (fixedfloat/float_carrier.py: an operation in numpy
 float32 / float64, then one rounding, with an exact residual where one is needed) against
 the exact references of fixedfloat/reference (Python integers and Fractions, independent of
-the engines): every plan ("f32", "f32/ro", "f64", "f64/ro", "f64/p53"), all eight rounding
-modes, with and without flush-to-zero, on TestFloat-style boundary pairs
+the engines): every plan ("f32", "f32/ro", "f32/adjust", "f32/hw", "f64", "f64/ro",
+"f64/adjust", "f64/hw"; the directed modes also with the FPU's rounding turned off), all eight
+rounding modes, with and without flush-to-zero, on TestFloat-style boundary pairs
 (fixedfloat.verify.cases) and seeded random operands -- the boundary patterns are where the
 lanes the carrier hands back to the integer path (infinities, NaNs, zeros, subnormals,
 overflow) come from, and ``test_boundary_cases_exercise_the_handed_back_lanes`` checks that
@@ -14,6 +15,7 @@ import numpy as np
 import pytest
 
 from fixedfloat import FixedFormat, Fixed, Float, float_carrier as C, float_fast as F
+from fixedfloat import fpu_rounding
 from fixedfloat.float_format import BFLOAT16, FLOAT16, FLOAT32, FLOAT64, FloatFormat
 from fixedfloat.floating import flush_to_zero
 from fixedfloat.reference import float_ftz as Z
@@ -100,10 +102,18 @@ def _run(op, a, b, fmt, mode, ftz):
     return F._binary(op, a, b, fmt, m, ftz, None)
 
 
+# the directed modes twice: rounded by the FPU (plan "hw") and, as where it cannot, by the
+# exact residuals
+MODE_RUNS = [(m, True) for m in ROUNDING_MODES] + [(m, False) for m in fpu_rounding.MODES]
+
+
 @pytest.mark.parametrize("ftz", [False, True], ids=["ieee", "ftz"])
-@pytest.mark.parametrize("mode", ROUNDING_MODES)
+@pytest.mark.parametrize("mode,fpu", MODE_RUNS, ids=lambda v: v if isinstance(v, str) else
+                         ("" if v else "no-fpu"))
 @pytest.mark.parametrize("fmt", FORMATS, ids=lambda f: f.name)
-def test_carrier_paths_vs_references(fmt, mode, ftz):
+def test_carrier_paths_vs_references(fmt, mode, fpu, ftz, monkeypatch):
+    if not fpu:
+        monkeypatch.setenv("FIXEDFLOAT_NO_FPU_ROUNDING", "1")
     n = 200 if mode in INT_MODES else 50
     a, b = operands(fmt, n, fmt.width * 100 + fmt.exp_bits * 10 + ROUNDING_MODES.index(mode))
     for op in OPS:
@@ -113,9 +123,14 @@ def test_carrier_paths_vs_references(fmt, mode, ftz):
                (op, mode, ftz, F.path_for(op, fmt, mode, ftz)))
 
 
-def test_every_plan_is_tested():
-    seen = {F.path_for(op, fmt, mode) for fmt in FORMATS for op in OPS for mode in ROUNDING_MODES}
-    assert {"f32", "f32/ro", "f32/adjust", "f64", "f64/ro", "f64/adjust"} <= seen
+def test_every_plan_is_tested(monkeypatch):
+    def seen():
+        return {F.path_for(op, fmt, mode) for fmt in FORMATS for op in OPS for mode in ROUNDING_MODES}
+    if fpu_rounding.available():
+        assert {"f32", "f32/ro", "f32/adjust", "f32/hw", "f64", "f64/ro", "f64/adjust",
+                "f64/hw"} <= seen()
+    monkeypatch.setenv("FIXEDFLOAT_NO_FPU_ROUNDING", "1")
+    assert {"f32", "f32/ro", "f32/adjust", "f64", "f64/ro", "f64/adjust"} <= seen()
 
 
 @pytest.mark.parametrize("fmt", [FloatFormat(2, 3), FloatFormat(3, 2)], ids=lambda f: f.name)
@@ -174,7 +189,12 @@ def _ref_cmp(x, y, fmt, op, ftz):
                                  FloatFormat(9, 24)], ids=lambda f: f.name)
 def test_compare_vs_fraction(fmt):
     a, b = operands(fmt, 600, 3 + fmt.width)
-    a, b = np.concatenate([a, a[:200]]), np.concatenate([b, a[:200]])      # equal pairs too
+    m, sign, inf = fmt.man_bits, fmt.sign_bit, fmt.inf_bits
+    special = np.array([0, 1, 2, (1 << m) - 1, 1 << m, (1 << m) + 1, inf, inf | 1,
+                        inf | fmt.quiet_bit, fmt.max_bits], fmt.bits_dtype)
+    special = np.concatenate([special, special | fmt.bits_dtype(sign)])
+    sa, sb = (v.ravel() for v in np.meshgrid(special, special))           # every pair of them
+    a, b = np.concatenate([a, a[:200], sa]), np.concatenate([b, a[:200], sb])   # equal pairs too
     for ftz in (False, True):
         fa, fb = Float.from_bits(a, fmt), Float.from_bits(b, fmt)
         for op, fn in (("lt", fa.__lt__), ("le", fa.__le__), ("gt", fa.__gt__),
@@ -296,3 +316,18 @@ def test_seeded_block_gives_the_carrier_the_lanes_numbers():
         s = fa + fb
     assert np.array_equal(s.bits.astype(U64), F._binary("add", a, b, FLOAT16, Stochastic(3, 0),
                                                         False, "int"))
+
+
+@pytest.mark.parametrize("fmt", [FLOAT32, BFLOAT16], ids=lambda f: f.name)
+@pytest.mark.parametrize("mode", ["down", "up", "zero"])
+def test_directed_results_just_below_2_emin_are_flushed(fmt, mode):
+    """0.25 * (2 - 2^-m) 2^(emin+1) = 2^emin - 2^(emin-m-1): below 2^emin with an unbounded
+    exponent (flushed), but the carrier's own subnormal rounding away from zero gives 2^emin
+    itself (the FPU-rounded plan must hand it back)."""
+    quarter = int(np.array(0.25, np.float32).view(np.uint32)) >> (32 - fmt.width)
+    just = (fmt.emin + 1 + fmt.bias) << fmt.man_bits | ((1 << fmt.man_bits) - 1)
+    a = np.array([quarter, quarter | fmt.sign_bit, quarter, quarter | fmt.sign_bit], fmt.bits_dtype)
+    b = np.array([just, just, just | fmt.sign_bit, just | fmt.sign_bit], fmt.bits_dtype)
+    got = _run("mul", a, b, fmt, mode, True)
+    _agree(got, reference("mul", a, b, fmt, mode, True), fmt, ("mul", mode, "ftz"))
+    assert all(int(g) & (fmt.sign_bit - 1) == 0 for g in got)          # all flushed
