@@ -284,7 +284,7 @@ def _native_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, f
 
 def _float_to_fixed(bits, src: FloatFormat, out: FixedFormat, mode, overflow, ftz):
     x = _carrier_values(bits, src)
-    if ftz:
+    if ftz and _fc.any_magnitude_in(np.asarray(bits), src, (1 << src.man_bits) - 1):
         x = _flush_native(x, src)
     if x.dtype == np.float32 and 0 <= out.exp <= 127:  # 2**exp a float32: exact or inf
         v = x * np.float32(2.0 ** out.exp) if out.exp else x
