@@ -41,6 +41,8 @@ import numpy as np
 
 import fixedfloat as ff
 from fixedfloat import Fixed, FixedFormat, from_fixed, to_fixed, where
+from fixedfloat.cycles import counting
+from fixedfloat.engine import current_engine
 
 from . import fixed_kernels as FK
 from .bits import U8, U32, bits_as_fixed, quiet_nan, signbit
@@ -121,10 +123,71 @@ def _bits_of_k(k) -> tuple:
     return (k & 1) != 0, (k & 2) != 0
 
 
+U61 = FixedFormat(64, 61, True)        # u = r * pi/2 (mul_format of R62 and PIO2_FMT: capped)
+PIO2_FMT = FixedFormat(40, 39, False)
+
+
 def _payne_hanek(X: Fixed, be: Fixed):
     """The wide path for |x| with encoding X and biased exponent be (finite, >= 0.5):
     (k bit 0, k bit 1, u) with |x| = k pi/2 + u, u in fixed<64,61> (module docstring; k's
-    bits as flags)."""
+    bits as flags).  On the fast engine with nothing counting cycles, the same bits come from
+    ``_payne_hanek_words`` (word-level numpy, tests/mathlib/test_trig.py checks it against
+    these operations); otherwise the PE's operations below run and charge their cycles."""
+    if current_engine() == "fast" and not counting():
+        q1, q2, u = _payne_hanek_words(X.raw)
+        return q1, q2, Fixed(u, U61, _trusted=True)
+    return _payne_hanek_ops(X, be)
+
+
+@lru_cache(maxsize=None)
+def _window_words() -> tuple:
+    """What ``_window`` computes for each shift t = 0..128: (L' >> t) mod 2^96 as three
+    tables of 32-bit words (uint64, indexed by t), least significant first."""
+    lp = two_over_pi_bits(L_BITS) >> 32
+    return tuple(np.array([((lp >> t) >> (32 * i)) & 0xFFFFFFFF for t in range(129)],
+                          dtype=np.uint64) for i in range(3))
+
+
+def _payne_hanek_words(X: np.ndarray):
+    """``_payne_hanek_ops``'s (q1, q2, u raw) from the encodings X of |x|, on uint64 / int64
+    words: the window is a table lookup by t; M * F's three products fit 64 bits; the 102-bit
+    product r * pio2 is split into four products of at most 52 bits and recombined with its
+    floor (r = rh 2^32 + rl, P = Ph 2^20 + Pl: floor(rP / 2^40) = rh Ph 2^12 +
+    floor((B + floor(rl Pl / 2^20)) / 2^20) with B = rh Pl 2^12 + rl Ph)."""
+    U = np.uint64
+    X = X.astype(U)
+    t = np.minimum((U(254) - (X >> U(23))) & U(255), U(128)).astype(np.intp)
+    f0, f1, f2 = (np.take(w, t) for w in _window_words())
+    M = (X & U(0x7FFFFF)) | U(0x800000)
+    S = M * f2
+    S <<= U(32)                                          # the f2 product: exp 30 -> 62, wraps
+    S += M * f1
+    p0 = M * f0
+    p0 >>= U(32)                                         # the f0 product: truncated
+    S += p0
+    S += U(1 << 61)                                      # + 1/2: round k
+    q2 = (S >> U(63)) != 0
+    q1 = (S & U(1 << 62)) != 0
+    S &= U((1 << 62) - 1)
+    r = S.view(np.int64)
+    r -= np.int64(1 << 61)                               # r in [-1/2, 1/2) at 62 bits
+    P = pi_scaled(38)
+    ph, pl = np.int64(P >> 20), np.int64(P & 0xFFFFF)
+    rh = r >> np.int64(32)
+    rl = r & np.int64(0xFFFFFFFF)
+    b = rh * (pl << np.int64(12))
+    b += rl * ph
+    c = rl * pl
+    c >>= np.int64(20)
+    b += c
+    b >>= np.int64(20)
+    u = rh * (ph << np.int64(12))
+    u += b
+    return q1, q2, u
+
+
+def _payne_hanek_ops(X: Fixed, be: Fixed):
+    """``_payne_hanek`` as the PE's operations."""
     M = ff.add(ff.cast(X, U23), 1 << 23, out=M24)                 # significand (normal x)
     f0, f1, f2 = _window(be)                                      # F = f2:f1:f0, 96 bits
     # S = M * F * 2^-94 mod 4 at 62 fraction bits: the f2 and f1 products are exact, the f0
@@ -138,7 +201,7 @@ def _payne_hanek(X: Fixed, be: Fixed):
     q2 = top >= 2
     q1 = where(q2, ff.sub(top, 2, out=Q2), top) >= 1
     r = ff.sub(ff.cast(S, FRAC62), _fixed_const(1 << 61, FRAC62), out=R62)  # r in [-1/2, 1/2)
-    pio2 = _fixed_const(pi_scaled(38), FixedFormat(40, 39, False))   # floor(pi/2 * 2^39)
+    pio2 = _fixed_const(pi_scaled(38), PIO2_FMT)                  # floor(pi/2 * 2^39)
     return q1, q2, ff.mul(r, pio2)                                # 64 MSBs kept (truncated)
 
 

@@ -226,3 +226,37 @@ def test_window_is_the_exact_bits_of_2_over_pi(h):
         e = max(b, 126) - 56
         want = (Fraction(2) / h.PI * Fraction(2) ** e).__floor__() % (1 << 96)
         assert got[b] == want, b
+
+
+def test_word_level_reduction_is_the_operations_bits(rng):
+    """The fast engine's word-level Payne-Hanek (trig._payne_hanek_words, taken when nothing
+    counts cycles) gives the bits of the PE operations (trig._payne_hanek_ops) for every
+    biased exponent 0..255 (both significand ends and random ones) and random encodings."""
+    from fixedfloat import Fixed, FixedFormat
+    be = np.repeat(np.arange(256, dtype=np.uint64), 64)
+    sig = rng.integers(0, 1 << 23, be.size).astype(np.uint64)
+    sig[::64], sig[1::64] = 0, (1 << 23) - 1
+    worst = int(np.float32(16367173 * 2.0 ** 72).view(np.uint32))      # Muller's hardest case
+    bits = np.concatenate([(be << np.uint64(23)) | sig,
+                           rng.integers(0, 1 << 31, 20000).astype(np.uint64),
+                           np.array([worst], np.uint64)])
+    X = Fixed.from_raw(bits.astype(np.int64), FixedFormat(32, 0, False))
+    q1, q2, u = trig._payne_hanek_ops(X, ff.cast(ff.shift(X, 23, left=False), trig.U8))
+    w1, w2, wu = trig._payne_hanek_words(X.raw)
+    assert u.fmt == trig.U61
+    assert (q1 == w1).all() and (q2 == w2).all()
+    bad = np.flatnonzero(u.raw != wu)
+    assert bad.size == 0, [(hex(int(bits[i])), int(u.raw[i]), int(wu[i])) for i in bad[:5]]
+
+
+def test_reduction_takes_the_operations_when_cycles_are_counted(monkeypatch):
+    """Under a cycle count the PE operations run (they charge the cycles); else the words."""
+    called = []
+    words = trig._payne_hanek_words
+    monkeypatch.setattr(trig, "_payne_hanek_words", lambda X: called.append(1) or words(X))
+    x = ff.Float.from_float(np.array([100.0, -3.0], np.float32))
+    with ff.engine("fast"):
+        with ff.count_cycles() as c:
+            counted = trig.sin(x)
+        assert c.cycles > 0 and not called
+        assert trig.sin(x).bits.tolist() == counted.bits.tolist() and called
