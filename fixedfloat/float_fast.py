@@ -18,13 +18,15 @@ Which path computes what (``path_for``):
   numpy broadcasting and no copies -- that is what keeps the fast engine
   within a few percent of numpy at 1e6 lanes.  It does the same for
   comparisons, floor/ceil/trunc/rint, min/max (fmin/fmax plus the -0 < +0 and
-  two-NaN rules) and binary32 <-> binary64 conversion; tests check each
+  two-NaN rules) and binary32 <-> binary64 conversion, and with flush-to-zero
+  for + - * / sqrt and comparisons (``float_native_ftz``); tests check each
   shortcut against the integer code here.)
 * a *carrier* plan (``float_carrier.plan``: ``"f32"``, ``"f32/ro"``,
-  ``"f32/adjust"``, ``"f64"``, ``"f64/ro"``, ``"f64/adjust"``) -- the operation in numpy
-  float32 or float64, then one correct rounding to the format, exact by the conditions
-  ``float_carrier`` states (innocuous double rounding, exact products and sums,
-  round-to-odd or the neighbour chosen from an exact residual); the lanes it hands back
+  ``"f32/adjust"``, ``"f32/hw"``, ``"f64"``, ``"f64/ro"``, ``"f64/adjust"``, ``"f64/hw"``) --
+  the operation in numpy float32 or float64, then one correct rounding to the format, exact
+  by the conditions ``float_carrier`` states (innocuous double rounding, exact products and
+  sums, round-to-odd or the neighbour chosen from an exact residual, or the FPU rounding in
+  the mode's own direction, ``fpu_rounding``); the lanes it hands back
   (special operands, results that are not normal numbers of the format) are recomputed by
   the integer path below.
 * ``"int"`` -- everything else: exact integer arithmetic on
