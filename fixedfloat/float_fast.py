@@ -19,8 +19,8 @@ Which path computes what (``path_for``):
   within a few percent of numpy at 1e6 lanes.  It does the same for
   comparisons, floor/ceil/trunc/rint, min/max (fmin/fmax plus the -0 < +0 and
   two-NaN rules) and binary32 <-> binary64 conversion, and with flush-to-zero
-  for + - * / sqrt and comparisons (``float_native_ftz``); tests check each
-  shortcut against the integer code here.)
+  or in the directed modes for + - * / sqrt and comparisons (``float_native``);
+  tests check each shortcut against the integer code here.)
 * a *carrier* plan (``float_carrier.plan``: ``"f32"``, ``"f32/ro"``,
   ``"f32/adjust"``, ``"f32/hw"``, ``"f64"``, ``"f64/ro"``, ``"f64/adjust"``, ``"f64/hw"``) --
   the operation in numpy float32 or float64, then one correct rounding to the format, exact

@@ -52,7 +52,7 @@ import numpy as np
 
 from . import float_carrier as _carrier
 from . import float_fast as _fast
-from . import float_native_ftz as _native_ftz
+from . import float_native as _native
 from . import float_microcode as _mc
 from .engine import dispatch
 from .float_format import BFLOAT16, FLOAT16, FLOAT32, FLOAT64, FloatFormat
@@ -230,8 +230,8 @@ class Float(HostArray):
         ft = None if ftz else _NATIVE.get(fmt)
         if ft is not None:       # IEEE comparisons of the CPU (NaN unordered, -0 == +0)
             fa = lambda p, q: _NP_CMP[op](p.view(ft), q.view(ft))
-        elif fmt in _native_ftz.FORMATS and a.bits.dtype == b.bits.dtype:   # and with ftz
-            fa = lambda p, q: _native_ftz.compare(p, q, fmt, op)
+        elif fmt in _native.FORMATS and a.bits.dtype == b.bits.dtype:   # and with ftz
+            fa = lambda p, q: _native.compare(p, q, fmt, op)
         else:                    # the same, exactly, on carrier values (float_carrier)
             fa = lambda p, q: _carrier.compare(*_flat(p, q), fmt, op, ftz)
         out = dispatch("float.cmp", (fmt, op, ftz),
@@ -310,9 +310,9 @@ def _binary(op, a: Float, b: Float) -> Float:
         def fa(p, q):
             with np.errstate(all="ignore"):
                 return _NP_BIN[op](p.view(ft), q.view(ft)).view(p.dtype)
-    elif ftz and mode == "half_even" and fmt in _native_ftz.FORMATS and pa.dtype == pb.dtype:
+    elif pa.dtype == pb.dtype and _native.handles(fmt, mode, ftz):
         def fa(p, q):
-            return _native_ftz.binary(op, p, q, fmt)
+            return _native.binary(op, p, q, fmt, mode, ftz)
     else:
         def fa(p, q):
             x, y = _flat(p, q)
@@ -363,8 +363,8 @@ def _unary(op, a: Float, mode=None) -> Float:
         def fa(p):
             with np.errstate(all="ignore"):
                 return np.sqrt(p.view(ft)).view(dt)
-    elif op == "sqrt" and ftz and mode == "half_even" and fmt in _native_ftz.FORMATS:
-        fa = lambda p: _native_ftz.sqrt(p, fmt)
+    elif op == "sqrt" and _native.handles(fmt, mode, ftz):
+        fa = lambda p: _native.sqrt(p, fmt, mode, ftz)
     elif op == "rint" and not ftz and fmt in _NATIVE and mode in _NP_RINT:
         def fa(p):
             with np.errstate(all="ignore"):

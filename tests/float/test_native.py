@@ -1,13 +1,15 @@
-"""The native flush-to-zero shortcut (fixedfloat/float_native_ftz.py: binary32 and binary64
-nearest-even + - * / sqrt and comparisons on the CPU's arithmetic) against the fast engine's
-integer path (float_fast with ftz=True and path "int"; test_microcode_modes.py checks the
-microcode engine against that path), and the Float operators that take it."""
+"""The native shortcut (fixedfloat/float_native.py: binary32 and binary64 + - * / sqrt and
+comparisons on the CPU's arithmetic, in nearest-even with flush-to-zero and in the FPU's
+directed modes with and without it) against the fast engine's integer path (float_fast with
+path "int"; test_microcode_modes.py checks the microcode engine against that path), and the
+Float operators that take it."""
 import numpy as np
 import pytest
 
 import fixedfloat as ff
 from fixedfloat import FLOAT32, FLOAT64, float_fast
-from fixedfloat import float_native_ftz as N
+from fixedfloat import float_native as N
+from fixedfloat import fpu_rounding
 from fixedfloat.floating import _fast_compare
 
 SPECIAL32 = [0, 0x80000000, 1, 0x80000001, 0x007FFFFF, 0x00800000, 0x80800000, 0x00800001,
@@ -57,23 +59,34 @@ def _store(x, fmt):
     return x.astype(fmt.bits_dtype)
 
 
+# (mode, ftz): nearest-even with flush-to-zero, the FPU's directions with and without it
+RUNS = [("half_even", True)] + [(m, f) for m in fpu_rounding.MODES for f in (False, True)]
+needs = lambda mode: pytest.mark.skipif(mode != "half_even" and not fpu_rounding.available(),
+                                        reason="the FPU's directed rounding is not available")
+RUN_PARAMS = [pytest.param(m, f, marks=needs(m), id=f"{m}-{'ftz' if f else 'ieee'}")
+              for m, f in RUNS]
+
+
 @pytest.mark.parametrize("fmt", [FLOAT32, FLOAT64], ids=lambda f: f.name)
 @pytest.mark.parametrize("op", ["add", "sub", "mul", "div"])
-def test_arithmetic_matches_the_integer_path(fmt, op):
+@pytest.mark.parametrize("mode,ftz", RUN_PARAMS)
+def test_arithmetic_matches_the_integer_path(fmt, op, mode, ftz):
+    assert N.handles(fmt, mode, ftz)
     ref_fn = getattr(float_fast, op)
-    for i, (a, b) in enumerate(_pairs(fmt, 11 + len(op))):
-        ref = ref_fn(a, b, fmt, "half_even", True, "int").astype(np.uint64)
-        got = N.binary(op, _store(a, fmt), _store(b, fmt), fmt).astype(np.uint64)
+    for i, (a, b) in enumerate(_pairs(fmt, 11 + len(op), 60_000 if fmt == FLOAT64 else 200_000)):
+        ref = ref_fn(a, b, fmt, mode, ftz, "int").astype(np.uint64)
+        got = N.binary(op, _store(a, fmt), _store(b, fmt), fmt, mode, ftz).astype(np.uint64)
         bad = np.flatnonzero(ref != got)
         assert bad.size == 0, (op, i, [(hex(a[j]), hex(b[j]), hex(ref[j]), hex(got[j]))
                                        for j in bad[:5]])
 
 
 @pytest.mark.parametrize("fmt", [FLOAT32, FLOAT64], ids=lambda f: f.name)
-def test_sqrt_matches_the_integer_path(fmt):
-    for a, _ in _pairs(fmt, 5):
-        ref = float_fast.sqrt(a, fmt, "half_even", True, "int").astype(np.uint64)
-        got = N.sqrt(_store(a, fmt), fmt).astype(np.uint64)
+@pytest.mark.parametrize("mode,ftz", RUN_PARAMS)
+def test_sqrt_matches_the_integer_path(fmt, mode, ftz):
+    for a, _ in _pairs(fmt, 5, 60_000 if fmt == FLOAT64 else 200_000):
+        ref = float_fast.sqrt(a, fmt, mode, ftz, "int").astype(np.uint64)
+        got = N.sqrt(_store(a, fmt), fmt, mode, ftz).astype(np.uint64)
         bad = np.flatnonzero(ref != got)
         assert bad.size == 0, [(hex(a[j]), hex(ref[j]), hex(got[j])) for j in bad[:5]]
 
