@@ -604,11 +604,22 @@ def convert(a, src, dst, mode, ftz, random=None):
 
 
 def from_values(v, dst, mode, ftz, random=None):
-    """float64 values (taken as exact) rounded to ``dst``."""
-    enc = _encoder(dst, F64, mode, _tiny_check(dst, F64, mode, ftz, exact=True))
+    """float64 values (taken as exact) rounded to ``dst``: once by the float64 carrier's
+    integer rounding, or -- formats inside binary32, in a direction the FPU rounds in -- by
+    the FPU's float64 -> float32 cast, then once more in the same direction (nested grids)."""
     out = np.empty(len(v), dst.bits_dtype)
+    v = np.asarray(v, np.float64)
+    if mode in fpu_rounding.MODES and _fits(dst, F32) and fpu_rounding.available():
+        enc = _encoder(dst, F32, mode, _tiny_check(dst, F32, mode, ftz, exact=True))
+
+        def kernel(x, o, rnd):
+            with np.errstate(all="ignore"):          # (overflow to inf: handed back)
+                f = fpu_rounding.rounded(mode, np.ndarray.astype, x, np.float32)
+            return enc(f.view(np.uint32), o, rnd)
+        return out, _chunked(kernel, len(v), out, (v,), random, CHUNK["f32"])
+    enc = _encoder(dst, F64, mode, _tiny_check(dst, F64, mode, ftz, exact=True))
     return out, _chunked(lambda x, o, rnd: enc(x.view(np.uint64).copy(), o, rnd), len(v), out,
-                         (np.asarray(v, np.float64),), random, CHUNK["f64"])
+                         (v,), random, CHUNK["f64"])
 
 
 # == comparisons ================================================================================

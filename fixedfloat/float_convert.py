@@ -59,6 +59,7 @@ import numpy as np
 
 from . import rounding as R
 from . import float_carrier as _fc
+from . import fpu_rounding
 from . import float_fast as _ff
 from .float_microcode import fixed_convert as _mc
 from .engine import dispatch
@@ -386,6 +387,8 @@ def _native_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
             v = np.where(bad, 0.0, v)
     if dst == FLOAT64:
         out = v.view(U64)                       # exact: no rounding
+    elif mode != "half_even":                   # the FPU's direction (_fast_from_fixed)
+        out = fpu_rounding.rounded(mode, np.ndarray.astype, v, np.float32).view(np.uint32)
     else:
         out = _f64_to_f32(v, ftz).view(np.uint32)
     if bad is not None:
@@ -449,7 +452,9 @@ def _fast_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
     ftz = ftz and _ftz_matters_from_fixed(src, dst)
     if abs(src.exp) > _EXP_LIMIT:
         return _int_from_fixed(raw, src, dst, mode, ftz)
-    if dst in _NATIVE and not R.needs_random(mode) and (dst == FLOAT64 or mode == "half_even"):
+    fpu = mode in fpu_rounding.MODES and not ftz and fpu_rounding.available()
+    if dst in _NATIVE and not R.needs_random(mode) and (dst == FLOAT64 or mode == "half_even"
+                                                        or fpu):
         with np.errstate(all="ignore"):
             return _native_from_fixed(raw, src, dst, mode, ftz)
     return _carrier_from_fixed(raw, src, dst, mode, ftz)

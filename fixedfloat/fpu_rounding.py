@@ -4,7 +4,7 @@
 IEEE 754 defines the result of + - * / and sqrt in each of its rounding directions exactly,
 so every conforming CPU gives the same bits; numpy's ufunc loops for these are single
 hardware instructions, which round in the direction the thread's floating-point control
-register (x86 MXCSR, Arm FPCR) selects.  ``rounded(mode, fn, *args)`` sets it with C99's
+register (x86 MXCSR, Arm FPCR) selects; so do its float64 -> float32 casts.  ``rounded(mode, fn, *args)`` sets it with C99's
 ``fesetround`` (through ctypes), calls ``fn`` and restores the previous direction, in the
 calling thread only (the register is per thread), even if ``fn`` raises.
 
@@ -99,7 +99,19 @@ _UFUNCS = {"add": np.add, "sub": np.subtract, "mul": np.multiply, "div": np.divi
            "sqrt": np.sqrt}
 
 
+# float64 -> float32 casts (``float_convert`` rounds exact float64 values to binary32 so):
+# +-(1 + 2^-30) lies strictly between two binary32 neighbours
+_CAST_CHECKS = [(1.0 + 2.0 ** -30, {"zero": 0x3F800000, "down": 0x3F800000, "up": 0x3F800001}),
+                (-1.0 - 2.0 ** -30, {"zero": 0xBF800000, "down": 0xBF800001, "up": 0xBF800000})]
+
+
 def _self_check() -> bool:
+    for x, want in _CAST_CHECKS:
+        for n in (1, 1000):
+            for mode, bits in want.items():
+                r = rounded(mode, np.ndarray.astype, np.full(n, x), np.float32)
+                if not (r.view(np.uint32) == bits).all():
+                    return False
     for op, dt, x, y, want in _CHECKS:
         for n in (1, 1000):
             args = [np.full(n, x, dt)] + ([] if y is None else [np.full(n, y, dt)])
