@@ -154,36 +154,50 @@ def _payne_hanek_words(X: np.ndarray):
     product r * pio2 is split into four products of at most 52 bits and recombined with its
     floor (r = rh 2^32 + rl, P = Ph 2^20 + Pl: floor(rP / 2^40) = rh Ph 2^12 +
     floor((B + floor(rl Pl / 2^20)) / 2^20) with B = rh Pl 2^12 + rl Ph)."""
-    U = np.uint64
-    X = X.astype(U)
-    t = np.minimum((U(254) - (X >> U(23))) & U(255), U(128)).astype(np.intp)
-    f0, f1, f2 = (np.take(w, t) for w in _window_words())
-    M = (X & U(0x7FFFFF)) | U(0x800000)
-    S = M * f2
+    U, I = np.uint64, np.int64
+    w0, w1, w2 = _window_words()
+    shape = np.shape(X)
+    M = np.asarray(X).reshape(-1).astype(U)              # (in place from here: a few
+    t = np.right_shift(M, U(23))                         # buffers, no per-step temporaries)
+    np.subtract(U(254), t, out=t)
+    t &= U(255)
+    np.minimum(t, U(128), out=t)                         # the shift, as _window's U8 wrap
+    ti = t.view(I)
+    M &= U(0x7FFFFF)
+    M |= U(0x800000)
+    S = np.take(w2, ti)
+    S *= M
     S <<= U(32)                                          # the f2 product: exp 30 -> 62, wraps
-    S += M * f1
-    p0 = M * f0
-    p0 >>= U(32)                                         # the f0 product: truncated
-    S += p0
+    f = np.take(w1, ti)
+    f *= M
+    S += f
+    np.take(w0, ti, out=f)
+    f *= M
+    f >>= U(32)                                          # the f0 product: truncated
+    S += f
     S += U(1 << 61)                                      # + 1/2: round k
-    q2 = (S >> U(63)) != 0
-    q1 = (S & U(1 << 62)) != 0
+    q2 = S >= U(1 << 63)
+    np.bitwise_and(S, U(1 << 62), out=t)
+    q1 = t != 0
     S &= U((1 << 62) - 1)
-    r = S.view(np.int64)
-    r -= np.int64(1 << 61)                               # r in [-1/2, 1/2) at 62 bits
+    r = S.view(I)
+    r -= I(1 << 61)                                      # r in [-1/2, 1/2) at 62 bits
     P = pi_scaled(38)
-    ph, pl = np.int64(P >> 20), np.int64(P & 0xFFFFF)
-    rh = r >> np.int64(32)
-    rl = r & np.int64(0xFFFFFFFF)
-    b = rh * (pl << np.int64(12))
-    b += rl * ph
-    c = rl * pl
-    c >>= np.int64(20)
+    ph, pl = I(P >> 20), I(P & 0xFFFFF)
+    rh, rl, b = ti, f.view(I), M.view(I)
+    np.right_shift(r, I(32), out=rh)
+    np.bitwise_and(r, I(0xFFFFFFFF), out=rl)
+    np.multiply(rh, pl << I(12), out=b)
+    c = r
+    np.multiply(rl, ph, out=c)
     b += c
-    b >>= np.int64(20)
-    u = rh * (ph << np.int64(12))
-    u += b
-    return q1, q2, u
+    np.multiply(rl, pl, out=c)
+    c >>= I(20)
+    b += c
+    b >>= I(20)
+    np.multiply(rh, ph << I(12), out=c)
+    c += b
+    return q1.reshape(shape), q2.reshape(shape), c.reshape(shape)
 
 
 def _payne_hanek_ops(X: Fixed, be: Fixed):
