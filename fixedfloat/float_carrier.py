@@ -539,10 +539,12 @@ def _kernel(op: str, fmt: FloatFormat, mode: str, ftz: bool, P: Plan):
             else:
                 U = r.view(C.utype)
         bad = enc(U, out, rnd)
-        if check_inputs:
-            bad |= (a & inf) == inf
-            if b is not None:
-                bad |= (b & inf) == inf
+        if check_inputs:                      # (the lanes' mask only where some operand is
+            for v in (a, b):                  # an infinity or a NaN)
+                if v is not None and v.size:
+                    m = v & inf
+                    if m.max() == inf:
+                        bad |= m == inf
         if special is not None:
             bad |= special
         return bad
