@@ -581,28 +581,39 @@ def sqrt(a, fmt, mode, ftz, P: Plan, random=None):
                          CHUNK[P.carrier.name])
 
 
+def convert_carrier(src: FloatFormat, dst: FloatFormat) -> Carrier:
+    """float32 where it holds both formats, else float64 (which holds every one)."""
+    return F32 if _fits(src, F32) and _fits(dst, F32) else F64
+
+
+@lru_cache(maxsize=None)
 def _convert_kernel(src, dst, mode, ftz):
-    dec = _decoder(src, F64)
-    enc = _encoder(dst, F64, mode, _tiny_check(dst, F64, mode, ftz, exact=True))
-    emin, inf = np.float64(2.0 ** src.emin), src.bits_dtype(src.inf_bits)
+    C = convert_carrier(src, dst)
+    dec = _decoder(src, C)
+    enc = _encoder(dst, C, mode, _tiny_check(dst, C, mode, ftz, exact=True))
+    emin, inf = C.ftype(2.0 ** src.emin), src.bits_dtype(src.inf_bits)
+    sub_top = (1 << src.man_bits) - 1
 
     def kernel(a, out, rnd):
         with np.errstate(all="ignore"):
             x = dec(a)
-            if ftz:
+            if ftz and any_magnitude_in(a, src, sub_top):
                 np.multiply(x, np.abs(x) >= emin, out=x)
-        bad = enc(x.view(np.uint64), out, rnd)
-        if src.exp_bits < 11:
-            bad |= (a & inf) == inf
+        bad = enc(x.view(C.utype), out, rnd)
+        if src.exp_bits < C.fmt.exp_bits and a.size:   # infinities and NaNs decode to numbers
+            m = a & inf
+            if m.max() == inf:
+                bad |= m == inf
         return bad
     return kernel
 
 
 def convert(a, src, dst, mode, ftz, random=None):
-    """Encodings of ``src`` rounded to ``dst`` (float64 carries every format exactly)."""
+    """Encodings of ``src`` rounded to ``dst``: decoded exactly into the carrier that holds
+    both (``convert_carrier``), rounded once."""
     out = np.empty(len(a), dst.bits_dtype)
     return out, _chunked(_convert_kernel(src, dst, mode, ftz), len(a), out, (a,), random,
-                         CHUNK["f64"])
+                         CHUNK[convert_carrier(src, dst).name])
 
 
 def from_values(v, dst, mode, ftz, random=None):
