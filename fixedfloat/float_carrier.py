@@ -170,10 +170,8 @@ def _plan(op: str, fmt: FloatFormat, mode: str, fpu: bool) -> Plan | None:
 
 # == decode =====================================================================================
 @lru_cache(maxsize=None)
-def _decoder(fmt: FloatFormat, C: Carrier, scaled: bool = True):
-    """bits -> a new array of their exact carrier values (see ``decode``); ``scaled=False``:
-    of those values times 2**(bias - carrier bias) (exact, even for subnormals: the same
-    order and equalities, for comparisons), one multiplication fewer."""
+def _decoder(fmt: FloatFormat, C: Carrier):
+    """bits -> a new array of their exact carrier values (see ``decode``)."""
     ut, it, ft = C.utype, C.itype, C.ftype
     if fmt == C.fmt:
         return lambda bits: bits.astype(ut).view(ft)
@@ -206,8 +204,7 @@ def _decoder(fmt: FloatFormat, C: Carrier, scaled: bool = True):
         v >>= sd
         u &= keep
         x = u.view(ft)
-        if scaled:
-            x *= scale
+        x *= scale
         return x
     return dec
 
@@ -645,13 +642,28 @@ def compare_carrier(fmt: FloatFormat) -> Carrier:
     return F32 if _fits(fmt, F32) else F64
 
 
+def _order_view(fmt: FloatFormat, C: Carrier):
+    """bits -> carrier numbers in the same order, with the same equalities (-0 == +0), for
+    every encoding but NaNs: the encoding shifted to the carrier's top bits.  Magnitudes keep
+    their integer order, which is the order of the carrier numbers they spell; the shifted
+    patterns that are carrier NaNs all come from NaNs of ``fmt`` (its other NaNs read as
+    numbers beyond its infinity: ``compare`` masks them)."""
+    ut, ft, shift = C.utype, C.ftype, C.utype(C.width - fmt.width)
+
+    def view(bits):
+        u = np.left_shift(bits, shift) if bits.dtype == ut else bits.astype(ut) << shift
+        return u.view(ft)
+    return view
+
+
 def compare(a, b, fmt: FloatFormat, op: str, ftz: bool = False) -> np.ndarray:
     """IEEE comparison ``op`` ("lt", "le", "gt", "ge", "eq", "ne") of encodings: the
-    carrier's own (NaN unordered, -0 == +0) on their exact values scaled by one power of
-    two.  Flush-to-zero changes an answer only where both operands are subnormal or zero
-    (nothing lies between a subnormal and a normal number but the zero): they are equal."""
+    carrier's own (NaN unordered, -0 == +0) on numbers in the order of their values
+    (``_order_view``).  Flush-to-zero changes an answer only where both operands are
+    subnormal or zero (nothing lies between a subnormal and a normal number but the zero):
+    they are equal."""
     C = compare_carrier(fmt)
-    dec, cmp = _decoder(fmt, C, scaled=False), _COMPARE[op]
+    dec, cmp = _order_view(fmt, C), _COMPARE[op]
     dt = a.dtype.type
     mag, inf = dt(fmt.sign_bit - 1), dt(fmt.inf_bits)
     narrow = fmt.exp_bits < C.fmt.exp_bits          # NaN encodings decode to numbers
