@@ -251,9 +251,12 @@ def _add_split(x, y, sign, s):
 
 def add(a, fa, b, fb, out, sign=1):
     e, sa, sb, lo, hi, wlo, whi = _add_ranges(fa, fb, sign)
-    if _kind(wlo, whi) == "i64" and e == out.exp and (out.min_raw <= lo and hi <= out.max_raw
+    if e == out.exp and _kind(wlo, whi) == "i64" and (out.min_raw <= lo and hi <= out.max_raw
                                                       or out.size < 64):
         return _add(a, fa, b, fb, out, sign)            # one or two passes: no chunks
+    if e == out.exp and _kind(*_range(fa, sa)) == "i64" and _kind(*_range(fb, sb)) == "i64" \
+            and a.dtype != U64 and b.dtype != U64:
+        return _add(a, fa, b, fb, out, sign)            # a sum modulo 2**64, then the wrap
     return chunked(lambda x, y: _add(x, fa, y, fb, out, sign), a, b)
 
 
