@@ -544,7 +544,46 @@ def _kernel(op: str, fmt: FloatFormat, mode: str, ftz: bool, P: Plan):
                         bad |= m == inf
         if special is not None:
             bad |= special
+        if bad.any():
+            _exact_zeros(bad, out, a, b, x, y)
         return bad
+
+    down = R.zero_sum_negative(mode)
+    sign_at = fmt.bits_dtype(fmt.width - 1)
+    # the addend y holds: negated in place by the residual plans' sub, else b's value
+    negate_y = op == "sub" and residual is None
+
+    def _exact_zeros(bad, out, a, b, x, y):
+        """Done here, not handed back: lanes whose exact result is a zero, known from the
+        operands (finite ones, no infinity or NaN encoding) -- x + y' = 0 (x == -y'),
+        a zero factor, a zero dividend over a nonzero divisor, the root of a zero -- with
+        IEEE's sign: the product's, the root's operand's, and for a sum that of two zeros of
+        one sign, else -0 in "down" and +0 in the other modes."""
+        idx = np.flatnonzero(bad)
+        xi = x[idx]
+        ok = np.isfinite(xi)
+        sx = np.signbit(xi)
+        if op == "sqrt":
+            zero, sign = xi == 0, sx
+        else:
+            yi = -y[idx] if negate_y else y[idx]
+            ok &= np.isfinite(yi)
+            sy = np.signbit(yi)
+            if base == "add":
+                zero, sign = xi == -yi, (sx & sy) | ((sx | sy) & down)
+            elif op == "mul":
+                zero, sign = (xi == 0) | (yi == 0), sx ^ sy
+            else:
+                zero, sign = (xi == 0) & (yi != 0), sx ^ sy
+        zero &= ok
+        if check_inputs:
+            for v in (a, b):
+                if v is not None:
+                    zero &= (v[idx] & inf) != inf
+        if zero.any():
+            zi = idx[zero]
+            out[zi] = sign[zero].astype(fmt.bits_dtype) << sign_at
+            bad[zi] = False
     return kernel
 
 
