@@ -457,11 +457,18 @@ def _adjust(U, inexact, negative, tie, mode, C: Carrier):
 
 
 def _is_half_ulp(U, e, C: Carrier):
-    """|e| is exactly half an ulp of the carrier value with bits U (>= C.eft_floor)."""
-    ut = C.utype
-    half = U & ut(((1 << C.fmt.exp_bits) - 1) << C.fmt.man_bits)
-    half -= ut((C.fmt.man_bits + 1) << C.fmt.man_bits)
-    return (e.view(ut) & ut((1 << (C.width - 1)) - 1)) == half
+    """|e| is exactly half the gap from the carrier value with bits U (>= C.eft_floor) to its
+    neighbour on e's side: half an ulp, or a quarter toward zero from a power of two (the
+    binade below is twice as fine)."""
+    ut, m = C.utype, C.fmt.man_bits
+    half = U & ut(((1 << C.fmt.exp_bits) - 1) << m)
+    half -= ut((m + 1) << m)
+    e_bits = e.view(ut)
+    toward_zero = ((U ^ e_bits) >> ut(C.width - 1)).astype(bool)   # e's sign is not U's
+    toward_zero &= (U & ut((1 << m) - 1)) == 0                      # and U is a power of 2
+    half -= toward_zero.astype(ut) << ut(m)
+    mag = e_bits & ut((1 << (C.width - 1)) - 1)
+    return (mag == half) & (mag != 0)            # (at the floor a quarter ulp reads as 0)
 
 
 def _sign_bits(x, C: Carrier):

@@ -331,3 +331,24 @@ def test_directed_results_just_below_2_emin_are_flushed(fmt, mode):
     got = _run("mul", a, b, fmt, mode, True)
     _agree(got, reference("mul", a, b, fmt, mode, True), fmt, ("mul", mode, "ftz"))
     assert all(int(g) & (fmt.sign_bit - 1) == 0 for g in got)          # all flushed
+
+
+@pytest.mark.parametrize("mode", ["half_up", "half_away"])
+def test_ties_next_to_a_power_of_two_and_exact_products_at_the_floor(mode):
+    """binary64 on its own carrier ("f64/adjust"): a tie just inside a power of two is a
+    quarter of its ulp from it (-1 + 2^-54 lies half-way to 1 - 2^-53), and an exact
+    product at the half-ulp floor (2^-1022 * -2^53) has no tie at all.  Found by
+    ``python -m fixedfloat.verify ops --format binary64 --modes half_up --against int``."""
+    pairs = [(0x3C90000000000000, 0xBFF0000000000000), (0x3FE0000000000000, 0xC340000000000000),
+             (0xBC98000000000000, 0xBFDFFFFFFFFFFFFE), (0xBFDFFFFFFFFFFFFF, 0xBFE0000000000000),
+             (0xBC90000000000000, 0x3FF0000000000000), (0x3C98000000000000, 0x3FDFFFFFFFFFFFFE)]
+    a = np.array([p[0] for p in pairs], np.uint64)
+    b = np.array([p[1] for p in pairs], np.uint64)
+    for op in ("add", "sub"):
+        _agree(_run(op, a, b, FLOAT64, mode, False), reference(op, a, b, FLOAT64, mode, False),
+               FLOAT64, (op, mode))
+    a = np.array([0x0010000000000000, 0x0008000000000000, 0x4340000000000000], np.uint64)
+    b = np.array([0xC340000000000000, 0xC350000000000000, 0x8010000000000000], np.uint64)
+    for ftz in (False, True):
+        _agree(_run("mul", a, b, FLOAT64, mode, ftz), reference("mul", a, b, FLOAT64, mode, ftz),
+               FLOAT64, ("mul", mode, ftz))
