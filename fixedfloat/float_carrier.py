@@ -216,16 +216,42 @@ def decode(bits: np.ndarray, fmt: FloatFormat, C: Carrier) -> np.ndarray:
     return _decoder(fmt, C)(bits)
 
 
-def any_magnitude_in(bits: np.ndarray, fmt: FloatFormat, top: int, scratch=None) -> bool:
-    """Whether some encoding's magnitude field is in [1, top] (``top = 2**m - 1``: some
-    operand is subnormal): a mask, a subtraction (0 wraps to the largest word) and a minimum,
-    in ``scratch`` if given -- cheaper than forming the lanes' mask when, as usual, none is."""
-    if bits.size == 0:
-        return False
+def _magnitude_minus_one(bits, fmt: FloatFormat, scratch=None):
+    """The magnitude field of each encoding minus 1 (0 wraps to the largest word)."""
     dt = bits.dtype.type
     t = np.bitwise_and(bits, dt(fmt.sign_bit - 1), out=scratch)
     t -= dt(1)
-    return bool(t.min() < dt(top))
+    return t
+
+
+def magnitude_in(bits: np.ndarray, fmt: FloatFormat, top: int, scratch=None) -> np.ndarray:
+    """Lanes whose magnitude field is in [1, top] (``top = 2**m - 1``: the subnormals)."""
+    return _magnitude_minus_one(bits, fmt, scratch) < bits.dtype.type(top)
+
+
+def any_magnitude_in(bits: np.ndarray, fmt: FloatFormat, top: int, scratch=None) -> bool:
+    """Whether some lane is ``magnitude_in``: the same subtraction and a minimum, in
+    ``scratch`` if given -- cheaper than forming the lanes' mask when, as usual, none is."""
+    if bits.size == 0:
+        return False
+    return bool(_magnitude_minus_one(bits, fmt, scratch).min() < bits.dtype.type(top))
+
+
+def flushed_compare_fix(out: np.ndarray, a: np.ndarray, b: np.ndarray, fmt: FloatFormat,
+                        op: str) -> None:
+    """In place: comparison results ``out`` of encodings ``a``, ``b`` made those of their
+    flush-to-zero values.  Nothing lies between a subnormal and a normal number but the
+    zero, so only lanes where both are subnormal or zero change: they compare equal."""
+    if a.size == 0:
+        return
+    e = np.bitwise_or(a, b)
+    e &= a.dtype.type(fmt.inf_bits)                  # zero where both exponent fields are
+    if e.min() != 0:
+        return
+    if op in ("le", "ge", "eq"):
+        out |= e == 0
+    else:
+        out &= e != 0
 
 
 def special_inputs(bits: np.ndarray, fmt: FloatFormat) -> np.ndarray:
@@ -705,27 +731,18 @@ def _order_view(fmt: FloatFormat, C: Carrier):
 def compare(a, b, fmt: FloatFormat, op: str, ftz: bool = False) -> np.ndarray:
     """IEEE comparison ``op`` ("lt", "le", "gt", "ge", "eq", "ne") of encodings: the
     carrier's own (NaN unordered, -0 == +0) on numbers in the order of their values
-    (``_order_view``).  Flush-to-zero changes an answer only where both operands are
-    subnormal or zero (nothing lies between a subnormal and a normal number but the zero):
-    they are equal."""
+    (``_order_view``), with ``flushed_compare_fix`` under flush-to-zero."""
     C = compare_carrier(fmt)
     dec, cmp = _order_view(fmt, C), _COMPARE[op]
     dt = a.dtype.type
     mag, inf = dt(fmt.sign_bit - 1), dt(fmt.inf_bits)
     narrow = fmt.exp_bits < C.fmt.exp_bits          # NaN encodings decode to numbers
-    equal_is_true = op in ("le", "ge", "eq")
 
     def kernel(x, y, out, rnd):
         with np.errstate(all="ignore"):
             cmp(dec(x), dec(y), out=out)
-        if ftz and x.size:
-            e = np.bitwise_or(x, y)
-            e &= inf                                 # zero where both exponent fields are
-            if e.min() == 0:
-                if equal_is_true:
-                    out |= e == 0
-                else:
-                    out &= e != 0
+        if ftz:
+            flushed_compare_fix(out, x, y, fmt, op)
         if narrow and x.size:
             mx, my = x & mag, y & mag
             if max(mx.max(), my.max()) > inf:

@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import float_fast, fpu_rounding
-from .float_carrier import any_magnitude_in
+from .float_carrier import any_magnitude_in, flushed_compare_fix, magnitude_in
 from .float_format import FLOAT32, FLOAT64, FloatFormat
 
 __all__ = ["FORMATS", "handles", "binary", "sqrt", "compare"]
@@ -61,15 +61,6 @@ def _op(mode: str, fn, *args):
         return fpu_rounding.rounded(mode, fn, *args)
 
 
-def _magnitude_in(bits: np.ndarray, fmt: FloatFormat, top: int, scratch=None) -> np.ndarray:
-    """Lanes whose magnitude encoding is in [1, top]: 2 * encoding - 2 (the sign shifted out,
-    0 wrapped to the largest word) below 2 * top (written into ``scratch`` if given)."""
-    dt = bits.dtype.type
-    t = np.left_shift(bits, dt(1), out=scratch)
-    t -= dt(2)
-    return t < dt(2 * top)
-
-
 def _flush(bits: np.ndarray, fmt: FloatFormat, scratch=None) -> np.ndarray:
     """Subnormal encodings replaced by zeros of their sign (``bits`` itself if there are none)."""
     top = (1 << fmt.man_bits) - 1
@@ -77,7 +68,7 @@ def _flush(bits: np.ndarray, fmt: FloatFormat, scratch=None) -> np.ndarray:
         scratch = np.empty(bits.shape, bits.dtype)
     if not any_magnitude_in(bits, fmt, top, scratch):
         return bits
-    return np.where(_magnitude_in(bits, fmt, top, scratch), bits & bits.dtype.type(fmt.sign_bit),
+    return np.where(magnitude_in(bits, fmt, top, scratch), bits & bits.dtype.type(fmt.sign_bit),
                     bits)
 
 
@@ -94,7 +85,7 @@ def binary(op: str, p: np.ndarray, q: np.ndarray, fmt: FloatFormat, mode: str = 
         return _flush(r, fmt, scratch)
     top = 1 << fmt.man_bits                                   # (0, 2**emin]
     if any_magnitude_in(r, fmt, top, scratch):
-        idx = np.flatnonzero(_magnitude_in(r, fmt, top, scratch))
+        idx = np.flatnonzero(magnitude_in(r, fmt, top, scratch))
         a, b = (np.broadcast_to(x, r.shape).reshape(-1)[idx].astype(np.uint64) for x in (p, q))
         exact = float_fast.mul if op == "mul" else float_fast.div
         r.reshape(-1)[idx] = exact(a, b, fmt, mode, True, "int").astype(dt)
@@ -110,16 +101,9 @@ def sqrt(p: np.ndarray, fmt: FloatFormat, mode: str = "half_even", ftz: bool = T
 def compare(p: np.ndarray, q: np.ndarray, fmt: FloatFormat, op: str) -> np.ndarray:
     """IEEE comparison ``op`` ("lt", "le", "gt", "ge", "eq", "ne") of encodings with their
     subnormals read as zeros (module docstring)."""
-    ft, dt = FORMATS[fmt], p.dtype.type
+    ft = FORMATS[fmt]
     with np.errstate(all="ignore"):
-        r = _CMP[op](p.view(ft), q.view(ft))
-    either = np.bitwise_or(p, q)
-    either <<= dt(1)                        # the sign shifted out: below 2**(m+1) where both
-    tiny = dt(1 << (fmt.man_bits + 1))      # exponent fields are zero
-    if either.size == 0 or either.min() >= tiny:
-        return r
-    if op in ("lt", "gt", "ne"):            # both subnormal or zero: equal
-        r &= either >= tiny
-    else:
-        r |= either < tiny
+        r = np.asarray(_CMP[op](p.view(ft), q.view(ft)))     # (0-d too: fixed in place)
+    a, b = (np.broadcast_to(x, r.shape).reshape(-1) for x in (p, q))
+    flushed_compare_fix(r.reshape(-1), a, b, fmt, op)
     return r
