@@ -41,13 +41,12 @@ import numpy as np
 
 import fixedfloat as ff
 from fixedfloat import Fixed, FixedFormat, from_fixed, to_fixed, where
-from fixedfloat.cycles import counting
-from fixedfloat.engine import current_engine
 
 from . import fixed_kernels as FK
 from .bits import U8, U32, bits_as_fixed, quiet_nan, signbit
 from .constants import pi_scaled
 from .polynomial import as_float32, check_variant, const, evaluate, evaluate_sin_or_cos, fmul
+from .word_level import word_level
 
 __all__ = ["sin", "cos", "tan", "on_reduced_domain", "reduce_pio2", "reduce_pio2_fixed",
            "two_over_pi_bits"]
@@ -130,10 +129,10 @@ PIO2_FMT = FixedFormat(40, 39, False)
 def _payne_hanek(X: Fixed, be: Fixed):
     """The wide path for |x| with encoding X and biased exponent be (finite, >= 0.5):
     (k bit 0, k bit 1, u) with |x| = k pi/2 + u, u in fixed<64,61> (module docstring; k's
-    bits as flags).  On the fast engine with nothing counting cycles, the same bits come from
-    ``_payne_hanek_words`` (word-level numpy, tests/mathlib/test_trig.py checks it against
-    these operations); otherwise the PE's operations below run and charge their cycles."""
-    if current_engine() == "fast" and not counting():
+    bits as flags).  Where ``word_level()`` allows it, the same bits come from the twin
+    ``_payne_hanek_words`` (tests/mathlib/test_trig.py checks it against these operations);
+    otherwise the PE's operations below run and charge their cycles."""
+    if word_level():
         q1, q2, u = _payne_hanek_words(X.raw)
         return q1, q2, Fixed(u, U61, _trusted=True)
     return _payne_hanek_ops(X, be)

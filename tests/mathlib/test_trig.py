@@ -259,4 +259,7 @@ def test_reduction_takes_the_operations_when_cycles_are_counted(monkeypatch):
         with ff.count_cycles() as c:
             counted = trig.sin(x)
         assert c.cycles > 0 and not called
+        from mathlib.word_level import operations_only
+        with operations_only():
+            assert trig.sin(x).bits.tolist() == counted.bits.tolist() and not called
         assert trig.sin(x).bits.tolist() == counted.bits.tolist() and called
