@@ -55,6 +55,8 @@ conversion (its per-lane random numbers forbid redoing lanes apart).
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from . import rounding as R
@@ -358,21 +360,83 @@ def _round_to_odd53(raw) -> np.ndarray:
     kept bit ORed with "any dropped bit was 1"), signed, as exact float64 values.  Rounding
     that once more to binary32 (24 bits, or fewer when subnormal: 53 >= 24 + 2) in any mode
     gives the correct rounding of raw itself (Boldo & Melquiond, "Emulation of FMA and
-    correctly rounded sums: proved algorithms using rounding to odd", 2008)."""
+    correctly rounded sums: proved algorithms using rounding to odd", 2008).
+
+    From the nearest float64 v of |raw| (the CPU's conversion; |raw| <= 2^63 here, so v and
+    its integer value fit uint64): where v != |raw|, the truncation is v itself or, where v
+    rounded up, the float64 below it (its encoding minus one, across a binade too), and
+    round-to-odd sets the last significand bit of the truncation (encoding | 1)."""
     if raw.dtype == U64:
-        m, neg = raw, None
-    else:
-        r = raw.astype(I64, copy=False)
-        m, neg = np.abs(r).view(U64), r < 0            # |-2^63| = 2^63 is right in uint64
+        return _round_to_odd53_u64(raw)
+    r = raw.astype(I64, copy=False)
+    m = np.abs(r).view(U64)                            # |-2^63| = 2^63 is right in uint64
+    v = m.astype(np.float64)
+    back = v.astype(U64)
+    enc = v.view(U64)
+    enc -= back > m                                    # rounded up: the float64 below
+    enc |= back != m                                   # inexact: the sticky (odd) bit
+    enc |= (r < 0).view(np.uint8).astype(U64) << U64(63)
+    return v
+
+
+def _round_to_odd53_u64(m) -> np.ndarray:
+    """``_round_to_odd53`` for uint64 raws (up to 2^64 - 1, whose nearest float64 may be
+    2^64): the shift-and-sticky form."""
     e = (m.astype(np.float64).view(U64) >> U64(52)).astype(I64) - 1023   # ~bit length - 1
     sh = np.maximum(e - 52, 0).astype(U64)
     t = m >> sh
     t |= ((t << sh) != m).astype(U64)                  # the sticky bit
-    v = np.ldexp(t.astype(np.float64), sh.astype(np.int32))             # exact
-    return v if neg is None else np.where(neg, -v, v)
+    return np.ldexp(t.astype(np.float64), sh.astype(np.int32))           # exact
+
+
+def _rn24(n: int) -> int:
+    """The integer n rounded to 24 significant bits, nearest-even (Python ints: exact)."""
+    a, neg = abs(n), n < 0
+    sh = max(a.bit_length() - 24, 0)
+    q, rem = a >> sh, a & ((1 << sh) - 1)
+    half = 1 << sh >> 1
+    q += rem > half or (rem == half and sh > 0 and q & 1)
+    return -(q << sh) if neg else q << sh
+
+
+@lru_cache(maxsize=1)
+def int64_to_float32_rounds_once() -> bool:
+    """Whether numpy's int64 -> float32 cast rounds once, nearest-even (x86's cvtsi2ss and
+    vcvtqq2ps, arm64's scvtf do), rather than through float64 (a double rounding): checked
+    at first use, in numpy's short and long loops, on the values where the two differ
+    (2^k + 2^(k-24) + 1: just above a binary32 tie, which float64 rounds onto the tie) and on
+    exact ties, both signs, every k from 53 to 62, plus the int64 ends."""
+    vals = [-(1 << 63), (1 << 63) - 1, 0, 1, -1, (1 << 24) + 1]
+    for k in range(53, 63):
+        for v in ((1 << k) + (1 << (k - 24)) + 1, (1 << k) + (1 << (k - 24)),
+                  (1 << k) + 3 * (1 << (k - 24)), (1 << k) - 1):
+            vals += [v, -v]
+    want = np.array([float(_rn24(v)) for v in vals], np.float32).view(np.uint32)
+    x = np.array(vals, np.int64)
+    for n in (1, 3, 1000):
+        idx = np.arange(n * len(vals)) % len(vals)
+        for lo in range(0, len(idx), n):
+            got = x[idx[lo:lo + n]].astype(np.float32).view(np.uint32)
+            if not np.array_equal(got, want[idx[lo:lo + n]]):
+                return False
+    return True
+
+
+def _direct_f32(src: FixedFormat, dst: FloatFormat, mode) -> bool:
+    """``_native_from_fixed`` may take the CPU's int64 -> float32 cast: binary32 nearest-even,
+    int64 raws, and 2^-exp a normal binary32 that keeps every nonzero result normal and
+    finite (1 <= |raw| <= 2^63: exp <= 126 and exp >= -64), so the scaling is exact and
+    flush-to-zero has nothing to flush."""
+    return (dst == FLOAT32 and mode == "half_even" and -64 <= src.exp <= 126
+            and not (src.size == 64 and not src.signed) and int64_to_float32_rounds_once())
 
 
 def _native_from_fixed(raw, src: FixedFormat, dst: FloatFormat, mode, ftz):
+    if _direct_f32(src, dst, mode):                 # one rounding, then an exact scaling
+        out = raw.astype(np.float32)
+        if src.exp:
+            out *= np.float32(2.0 ** -src.exp)
+        return out.view(np.uint32)
     wide = src.size > 53 and dst != FLOAT64
     # exact for |raw| < 2**53; wider binary32-bound values rounded to odd (exact after)
     v = _round_to_odd53(raw) if wide else raw.astype(np.float64)

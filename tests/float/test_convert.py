@@ -481,3 +481,28 @@ def test_engines_agree_all_modes_binary32(ftz):
             for fn in cases:
                 (r1, c1), (r2, c2) = _both(fn)
                 assert _eq(r1, r2) and c1 == c2 > 0
+
+
+def test_direct_int64_to_float32_cast_and_its_fallback_vs_fraction(monkeypatch):
+    """from_fixed to binary32 nearest-even takes the CPU's int64 -> float32 cast where
+    ``int64_to_float32_rounds_once`` found it a single rounding; with the check failing (a CPU
+    rounding through float64) the round-to-odd path runs.  Both give the Fraction
+    reference's bits on binary32 ties, their neighbours and the double-rounding traps."""
+    from fixedfloat import float_convert as C
+    assert C._rn24(-((1 << 60) + (1 << 36) + 1)) == -((1 << 60) + (1 << 37))
+    assert C._rn24((1 << 60) + (1 << 36)) == 1 << 60 and C._rn24(7) == 7
+    rng = np.random.default_rng(31)
+    raws = [v for k in range(25, 63)
+            for v in ((1 << k) + (1 << (k - 24)) + 1, (1 << k) + (1 << (k - 24)),
+                      (1 << k) + 3 * (1 << (k - 24)), (1 << k) + (1 << (k - 24)) - 1)]
+    raws = np.array(raws + [-v for v in raws] + list(rng.integers(-(1 << 62), 1 << 62, 500)),
+                    np.int64)
+    for fx in (FixedFormat(64, 60), FixedFormat(63, 0), FixedFormat(64, 126), FixedFormat(64, -64)):
+        x = ff.Fixed.from_raw(raws >> (64 - fx.size) if fx.size < 64 else raws, fx)
+        want = [R.encode(v, _rfmt(FLOAT32), "half_even") for v in x.to_fractions()]
+        assert C._direct_f32(fx, FLOAT32, "half_even") == C.int64_to_float32_rounds_once()
+        assert Float.from_fixed(x, FLOAT32).bits.tolist() == want, fx
+        monkeypatch.setattr(C, "int64_to_float32_rounds_once", lambda: False)
+        assert not C._direct_f32(fx, FLOAT32, "half_even")
+        assert Float.from_fixed(x, FLOAT32).bits.tolist() == want, fx
+        monkeypatch.undo()
