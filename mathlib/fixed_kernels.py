@@ -26,6 +26,7 @@ import numpy as np
 import fixedfloat as ff
 from fixedfloat import Fixed, FixedFormat, where
 
+from . import word_level as W
 from .polynomial import kernel
 
 __all__ = ["U_FMT", "X2_FMT", "Q_FMT", "ONEQ_FMT", "R_FMT", "ONE", "ONE_Q", "fixed_coefficients",
@@ -40,6 +41,7 @@ ONEQ_FMT = FixedFormat(32, 30)        # 1 + Q, Q = u^2 P(u^2) (an odd kernel's r
 R_FMT = FixedFormat(62, 59)           # results built on angles, |r| < 4 (pi fits)
 ONE = Fixed.from_raw(np.array(1 << 60), U_FMT)
 ONE_Q = Fixed.from_raw(np.array(1 << 30), ONEQ_FMT)
+HALF_X2_FMT = FixedFormat(32, 33, False)   # u^2 / 2: the bytes of u^2 in X2_FMT read at 2^-33
 
 
 @lru_cache(maxsize=None)
@@ -55,13 +57,17 @@ def fixed_coefficients(name: str, variant: str, fmt: FixedFormat) -> tuple:
     return tuple(out)
 
 
+def _horner(o, coef, t, fmt):
+    p = o.const(coef[-1])
+    for c in coef[-2::-1]:
+        p = o.add(o.mul(p, t, fmt), o.const(c), fmt)
+    return p
+
+
 def horner_fixed(coef: tuple, t: Fixed, fmt: FixedFormat) -> Fixed:
     """p = c[n-1]; p = p*t + c[j] for j = n-2..0 in fixed point: each product truncated
     (floor) into ``fmt``, each sum exact in ``fmt`` (the caller bounds |p| within ``fmt``)."""
-    p = coef[-1]
-    for c in coef[-2::-1]:
-        p = ff.add(ff.mul(p, t, out=fmt), c, out=fmt)
-    return p
+    return W.run(lambda o, t: _horner(o, coef, t, fmt), (t,), fmt)
 
 
 def _check_form(name: str, form: str) -> None:
@@ -72,40 +78,92 @@ def _check_form(name: str, form: str) -> None:
                          f"without shift")
 
 
-def _square(u: Fixed):
+def _square(o, u):
     """(u31, u^2): u truncated to fixed<32,31> and its square truncated to fixed<32,32>."""
-    u31 = ff.cast(u, U31)
-    return u31, ff.mul(u31, u31, out=X2_FMT)
+    u31 = o.cast(u, U31)
+    return u31, o.mul(u31, u31, X2_FMT)
+
+
+def _ratio(o, coef, x2):
+    return o.mul(x2, _horner(o, coef, x2, P_FMT), Q_FMT)
+
+
+def _exact_coefficients(name: str, form: str) -> tuple:
+    _check_form(name, form)
+    return fixed_coefficients(name, "exact", P_FMT)
 
 
 def ratio(name: str, x2: Fixed) -> Fixed:
     """x2 P(x2) of the exact kernel ``name`` (form "odd": u + u^3 P(u^2) = u (1 + this) at
     x2 = u^2), x2 in fixed<32,32> unsigned, result in fixed<32,31> (absolute error < 2^-29.2,
     module docstring)."""
-    _check_form(name, "odd")
-    p = horner_fixed(fixed_coefficients(name, "exact", P_FMT), x2, P_FMT)
-    return ff.mul(x2, p, out=Q_FMT)
+    coef = _exact_coefficients(name, "odd")
+    return W.run(lambda o, x2: _ratio(o, coef, x2), (x2,), Q_FMT)
 
 
 def one_plus_ratio(name: str, x2: Fixed) -> Fixed:
     """1 + x2 P(x2) (``ratio`` plus one) in fixed<32,30>: f(t) = t (this) for an odd kernel."""
-    return ff.add(ONE_Q, ratio(name, x2), out=ONEQ_FMT)
+    coef = _exact_coefficients(name, "odd")
+    return W.run(lambda o, x2: o.add(o.const(ONE_Q), _ratio(o, coef, x2), ONEQ_FMT),
+                 (x2,), ONEQ_FMT)
+
+
+def _odd_tail(o, coef, u):
+    # u31 is cast a second time inside _square (charged twice on the PE, as the cycle counts
+    # of Table 3 have it; the words skip nothing either)
+    u31 = o.cast(u, U31)
+    return o.mul(u31, _ratio(o, coef, _square(o, u)[1]), U_FMT)
 
 
 def odd_ratio(name: str, u: Fixed) -> Fixed:
     """u^2 P(u^2) of the exact kernel ``name`` (``ratio`` at u^2), for |u| < 1."""
-    return ratio(name, _square(u)[1])
+    coef = _exact_coefficients(name, "odd")
+    return W.run(lambda o, u: _ratio(o, coef, _square(o, u)[1]), (u,), Q_FMT)
 
 
 def odd_tail(name: str, u: Fixed) -> Fixed:
     """u^3 P(u^2) of the exact kernel ``name`` (form "odd") in ``U_FMT``, for |u| < 1."""
-    return ff.mul(ff.cast(u, U31), odd_ratio(name, u), out=U_FMT)
+    coef = _exact_coefficients(name, "odd")
+    return W.run(lambda o, u: _odd_tail(o, coef, u), (u,), U_FMT)
 
 
 def odd(name: str, u: Fixed) -> Fixed:
     """The exact kernel ``name`` (form "odd") at u, in ``U_FMT`` (truncated; see the module
     docstring for the error, which is relative to u)."""
-    return ff.add(u, odd_tail(name, u), out=U_FMT)
+    coef = _exact_coefficients(name, "odd")
+    return W.run(lambda o, u: o.add(u, _odd_tail(o, coef, u), U_FMT), (u,), U_FMT)
+
+
+@lru_cache(maxsize=None)
+def _sin_cos_coefficients() -> tuple:
+    """The exact sin and cos coefficient sets at 2^-30, the shorter padded with leading zeros
+    (the missing top terms: Horner through a leading 0 is exact)."""
+    sin_c = _exact_coefficients("sin", "odd")
+    cos_c = _exact_coefficients("cos", "cosw")
+    zero = Fixed.from_raw(np.array(0), P_FMT)
+    n = max(len(sin_c), len(cos_c))
+    return tuple(c + (zero,) * (n - len(c)) for c in (sin_c, cos_c))
+
+
+def _sin_or_cos(o, u, want_sin):
+    sin_c, cos_c = _sin_cos_coefficients()
+    u31, x2 = _square(o, u)
+    coef = tuple(o.select(want_sin, o.const(a), o.const(b)) for a, b in zip(sin_c, cos_c))
+    p = _horner(_Lifted(o), coef, x2, P_FMT)
+    m = o.select(want_sin, u31, o.cast(x2, U31))
+    tail = o.mul(m, o.mul(x2, p, Q_FMT), U_FMT)
+    half = o.reinterpret(x2, HALF_X2_FMT)           # u^2 / 2: the same bytes (no PE work)
+    head = o.select(want_sin, u, o.sub(o.const(ONE), half, U_FMT))
+    return o.add(head, tail, U_FMT)
+
+
+class _Lifted:
+    """``o`` whose ``const`` passes values through (coefficients already lifted)."""
+    def __init__(self, o):
+        self._o = o
+
+    def __getattr__(self, name):
+        return (lambda x: x) if name == "const" else getattr(self._o, name)
 
 
 def sin_or_cos(u: Fixed, want_sin) -> Fixed:
@@ -115,17 +173,5 @@ def sin_or_cos(u: Fixed, want_sin) -> Fixed:
     SIMD: a single kernel runs on every lane):
     head + m (u^2 P) with head = u or 1 - u^2/2, m = u31 or u^2.  Errors: sin as ``odd``;
     cos absolute, < 2^-29 (cos >= 0.7: 0.03 ulp)."""
-    _check_form("sin", "odd")
-    _check_form("cos", "cosw")
-    sin_c = fixed_coefficients("sin", "exact", P_FMT)
-    cos_c = fixed_coefficients("cos", "exact", P_FMT)
-    zero = Fixed.from_raw(np.array(0), P_FMT)     # the shorter set's missing top terms: 0
-    n = max(len(sin_c), len(cos_c))               # (Horner through a leading 0 is exact)
-    sin_c, cos_c = (c + (zero,) * (n - len(c)) for c in (sin_c, cos_c))
-    u31, x2 = _square(u)
-    p = horner_fixed(tuple(where(want_sin, a, b) for a, b in zip(sin_c, cos_c)), x2, P_FMT)
-    m = where(want_sin, u31, ff.cast(x2, U31))
-    tail = ff.mul(m, ff.mul(x2, p, out=Q_FMT), out=U_FMT)
-    half = Fixed.from_raw(x2.raw, FixedFormat(32, 33, False))      # u^2 / 2: the same bytes
-    head = where(want_sin, u, ff.sub(ONE, half, out=U_FMT))
-    return ff.add(head, tail, out=U_FMT)
+    want_sin = np.asarray(want_sin)
+    return W.run(lambda o, u: _sin_or_cos(o, u, want_sin), (u,), U_FMT)
