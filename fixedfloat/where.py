@@ -44,12 +44,22 @@ def _microcode(nbytes, signed):
 
 
 def _fast(c, x, y):
-    """np.where(c, x, y); on integer words as y ^ ((x ^ y) & mask) with mask all ones where
-    c: the same bits, and 2-3x faster than np.where's branchy loop on a mixed condition."""
-    if x.dtype != y.dtype or x.dtype.kind not in "iu" or c.dtype != bool:
+    """np.where(c, x, y); on integer words narrower than 8 bytes as y + c (x - y) (modulo the
+    word: the same bits), 2-5x faster there than np.where's loop on a mixed condition (on
+    8-byte words np.where is the faster: benchmarks/bench_float.py's selects)."""
+    if x.dtype != y.dtype or x.dtype.kind not in "iu" or c.dtype != bool or x.dtype.itemsize == 8:
         return np.where(c, x, y)
-    mask = np.zeros((), x.dtype) - c.astype(x.dtype)          # 0 or all ones (wraps)
-    return y ^ ((x ^ y) & mask)
+    if x.size == 1 and y.size == 1:                # constants: their difference on the host
+        mod = 1 << (8 * x.dtype.itemsize)
+        d = (int(x.reshape(-1)[0]) - int(y.reshape(-1)[0])) % mod
+        if x.dtype.kind == "i" and d >= mod >> 1:
+            d -= mod
+        d = np.full(np.broadcast_shapes(x.shape, y.shape), d, x.dtype)
+    else:
+        d = np.subtract(x, y)
+    r = np.multiply(d, c, dtype=x.dtype)
+    r += y
+    return r
 
 
 def _fixed_like(x, fmt):

@@ -170,7 +170,13 @@ def select(cond, a: Words, b: Words) -> Words:
     """``ff.where(cond, a, b)`` for operands of one exponent."""
     if a.exp != b.exp:
         raise ValueError(f"word-level select: exponents differ ({a.exp} vs {b.exp})")
-    return Words(np.where(cond, a.raw, b.raw), a.exp, min(a.lo, b.lo), max(a.hi, b.hi))
+    if isinstance(a.raw, int) and isinstance(b.raw, int):     # b + c (a - b) modulo 2^64:
+        d = (a.raw - b.raw + (1 << 63)) % (1 << 64) - (1 << 63)  # faster than np.where here
+        r = np.multiply(cond, _I64(d), dtype=_I64)
+        r += _I64(b.raw)
+    else:
+        r = np.where(cond, a.raw, b.raw)
+    return Words(r, a.exp, min(a.lo, b.lo), max(a.hi, b.hi))
 
 
 def reinterpret(a: Words, fmt: FixedFormat) -> Words:

@@ -294,6 +294,25 @@ def test_where_float_and_fixed():
         ff.where(cond, a, p)
 
 
+@pytest.mark.parametrize("dtype", [np.uint8, np.int8, np.uint16, np.int16, np.uint32, np.int32,
+                                   np.int64, np.uint64])
+def test_fast_select_kernel_is_np_where(dtype):
+    """The fast engine's select (y + c (x - y) modulo the word on narrow words) equals
+    np.where for every dtype, the words' extremes, broadcast scalars and both-scalar
+    operands (whose difference is taken on the host)."""
+    from fixedfloat.where import _fast
+    rng = np.random.default_rng(np.dtype(dtype).itemsize)
+    info = np.iinfo(dtype)
+    x = rng.integers(info.min, info.max, 3000, dtype=dtype, endpoint=True)
+    y = rng.integers(info.min, info.max, 3000, dtype=dtype, endpoint=True)
+    x[:4], y[:4] = [info.min, info.max, info.min, info.max], [info.max, info.min, info.min, 0]
+    c = rng.random(3000) < 0.5
+    for a, b in ((x, y), (x[:1].reshape(()), y), (x, y[5:6]), (x[1:2].reshape(()), y[0:1].reshape(())),
+                 (x[:1], y[1:2])):
+        got = _fast(c, a, b)
+        assert got.dtype == np.dtype(dtype) and np.array_equal(got, np.where(c, a, b))
+
+
 # -- the fast engine's native (numpy float) paths: edge cases vs Fractions ------------
 def _encode_ftz(x: Fraction, f, mode):
     """Flush-to-zero rounding: round with an unbounded exponent (a wider

@@ -113,3 +113,13 @@ def test_fixed_kernels_take_the_words_with_the_operations_bits(kernel, monkeypat
     assert fast.fmt == ops.fmt == in_count.fmt
     assert np.array_equal(fast.raw, ops.raw) and np.array_equal(fast.raw, in_count.raw)
     assert counted.cycles == ops_counted.cycles > 0
+
+
+def test_select_of_two_constants_is_where():
+    """Two constants are selected as b + c (a - b) modulo 2^64 (the extremes included)."""
+    f = FixedFormat(64, 3)
+    c = np.random.default_rng(3).random(500) < 0.5
+    for a, b in ((f.max_raw, f.min_raw), (f.min_raw, f.max_raw), (5, -7), (0, 0)):
+        ka, kb = (Fixed.from_raw(np.array(v), f) for v in (a, b))
+        got = W.fixed(W.select(c, W.const(ka), W.const(kb)), f, c.shape)
+        assert np.array_equal(got.raw, ff.where(c, ka, kb).raw)
