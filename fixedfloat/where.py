@@ -44,9 +44,10 @@ def _microcode(nbytes, signed):
 
 
 def _fast(c, x, y):
-    """np.where(c, x, y); on integer words narrower than 8 bytes as y + c (x - y) (modulo the
-    word: the same bits), 2-5x faster there than np.where's loop on a mixed condition (on
-    8-byte words np.where is the faster: benchmarks/bench_float.py's selects)."""
+    """np.where(c, x, y); on integer words narrower than 8 bytes as y + c (x - y) modulo the
+    word (the same bits): branch-free with one temporary, where np.where's loop is 2-4x
+    slower on a mixed condition (binary32 encodings); on 8-byte words np.where measured as
+    fast or faster (one pass against three)."""
     if x.dtype != y.dtype or x.dtype.kind not in "iu" or c.dtype != bool or x.dtype.itemsize == 8:
         return np.where(c, x, y)
     if x.size == 1 and y.size == 1:                # constants: their difference on the host
@@ -57,9 +58,12 @@ def _fast(c, x, y):
         d = np.full(np.broadcast_shapes(x.shape, y.shape), d, x.dtype)
     else:
         d = np.subtract(x, y)
-    r = np.multiply(d, c, dtype=x.dtype)
-    r += y
-    return r
+    if d.shape == np.broadcast_shapes(d.shape, c.shape):
+        np.multiply(d, c, out=d)
+    else:
+        d = np.multiply(d, c, dtype=x.dtype)
+    d += y
+    return d
 
 
 def _fixed_like(x, fmt):
