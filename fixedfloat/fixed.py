@@ -27,6 +27,8 @@ numpy ufuncs: ``fixedfloat.array_protocol``.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 from fractions import Fraction
 
 import numpy as np
@@ -260,6 +262,17 @@ def _dtype_format(dt: np.dtype) -> FixedFormat:
     return FixedFormat(8 * dt.itemsize, 0, dt.kind == "i")
 
 
+@lru_cache(maxsize=4096)
+def _int_constant(n: int) -> Fixed:
+    """An integer operand as the narrowest exact fixed<size,0> (cached: operations never
+    write to their operands)."""
+    if n.bit_length() > 63:
+        raise ValueError(f"integer {n} does not fit a 64-bit fixed format")
+    c = Fixed.from_raw(np.array(n), FixedFormat(bits_for(n, n, n < 0), 0, n < 0))
+    c.raw.flags.writeable = False                  # shared: a write would be a bug, loudly
+    return c
+
+
 def as_fixed(x, like: "Fixed | None" = None) -> Fixed:
     """Convert an operand by the mixed-operand rule (module docstring)."""
     if isinstance(x, Fixed):
@@ -267,10 +280,7 @@ def as_fixed(x, like: "Fixed | None" = None) -> Fixed:
     if isinstance(x, (bool, np.bool_)):
         x = int(x)
     if isinstance(x, (int, np.integer)):
-        n = int(x)
-        if n.bit_length() > 63:
-            raise ValueError(f"integer {n} does not fit a 64-bit fixed format")
-        return Fixed.from_raw(np.array(n), FixedFormat(bits_for(n, n, n < 0), 0, n < 0))
+        return _int_constant(int(x))
     if isinstance(x, (float, np.floating)) and not isinstance(x, np.ndarray):
         fx = float(x)
         if not np.isfinite(fx):
@@ -300,7 +310,9 @@ def _pair(a, b):
         b = as_fixed(b)
     ra, rb = a._raw, b._raw
     if ra.shape != rb.shape:
-        ra, rb = np.broadcast_arrays(ra, rb)
+        shape = np.broadcast_shapes(ra.shape, rb.shape)   # read-only views, as broadcast_arrays
+        ra = ra if ra.shape == shape else np.broadcast_to(ra, shape)
+        rb = rb if rb.shape == shape else np.broadcast_to(rb, shape)
     return a, b, ra, rb
 
 
