@@ -66,6 +66,7 @@ import fixedfloat as ff
 from .bits import bits_as_fixed, is_nan as _is_nan
 from .fixed_kernels import fixed_coefficients, horner_fixed
 from .polynomial import as_float32, check_variant, const, evaluate, horner, kernel
+from .word_level import word_level
 
 __all__ = ["exp", "exp2", "log", "log2", "pow", "sqrt"]
 
@@ -253,10 +254,28 @@ def _log_specials(x: ff.Float, y: ff.Float) -> ff.Float:
     integer compares of the encoding b (cheaper than float compares, the same lanes):
     +-0 is 2b == 0 (mod 2^32), x < 0 is 0x80000000 < b <= 0xff800000 (-inf included,
     negative NaNs excluded), +inf is b == 0x7f800000."""
+    if word_level():
+        return ff.Float(_log_specials_words(x.bits, y.bits), ff.FLOAT32)
     b = bits_as_fixed(x)
     y = ff.where(ff.shift(b, 1, left=True) == 0, _c(-np.inf), y)
     y = ff.where(ff.flag_and(b > 0x80000000, b <= 0xFF800000), const(_DEFAULT_NAN, bits=True), y)
     return ff.where(b == 0x7F800000, _c(np.inf), y)
+
+
+_NEG_INF_BITS, _POS_INF_BITS = 0xFF800000, 0x7F800000
+
+
+def _log_specials_words(b: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``_log_specials``'s result encodings from x's encodings b and y's (uint32 words): the
+    same three integer tests, each select a masked store (the lane sets are disjoint, so
+    the order of the stores does not matter)."""
+    out = np.array(y, dtype=np.uint32)
+    out[(b << np.uint32(1)) == 0] = _NEG_INF_BITS            # 2b mod 2^32 == 0: +-0
+    neg = b > np.uint32(0x80000000)
+    neg &= b <= np.uint32(_NEG_INF_BITS)
+    out[neg] = _DEFAULT_NAN
+    out[b == np.uint32(_POS_INF_BITS)] = _POS_INF_BITS
+    return out
 
 
 # -- log2 / log in fixed point ------------------------------------------------------------
@@ -267,6 +286,9 @@ _M_OFFSET = 0x3E800000         # bits(m) - this = m 2^24 for m in [1/2, 1)
 #: bits + sign), ln 2's format (unsigned, rounded half-even)
 _LOG_FMTS = {"fast": (FX(24, 21), FX(48, 39), FX(24, 24, False)),
              "exact": (FX(32, 30), FX(64, 55), FX(64, 64, False))}
+_LN_TAIL_FMT = FX(64, 62)      # exact ln: X^2 P
+_LOG2_HEAD_FMT = FX(27, 25)    # exact log2: 1.5 X
+_LOG2_TAIL_FMT = FX(60, 56)    # exact log2: X P
 _LOG_FORMS = {("ln", "exact"): "x_x2p", ("log2", "exact"): "x15_xp",
               ("ln", "fast"): "xp", ("log2", "fast"): "xp"}
 
@@ -314,6 +336,9 @@ def _log_fixed(x: ff.Float, kname: str, variant: str) -> ff.Float:
     pfmt, yfmt, ln2fmt = _LOG_FMTS[variant]
     coef = _fixed_coefficients(kname, variant)
     m, e = ff.frexp(x)
+    if variant == "exact" and word_level():
+        y = ff.Fixed(_log_exact_words(m.bits, e, kname), yfmt, _trusted=True)
+        return ff.Float(_nan_select_words(x.bits, m.bits, ff.from_fixed(y).bits), ff.FLOAT32)
     mb = bits_as_fixed(m)
     small = mb < _LOG_LO_BITS
     big_m = ff.sub(mb, ff.Fixed.from_raw(np.array(_M_OFFSET), _U32), out=_XI_FMT)
@@ -330,16 +355,111 @@ def _log_fixed(x: ff.Float, kname: str, variant: str) -> ff.Float:
         y = ff.mul(xf, p, out=yfmt)
     elif kname == "ln":
         x2 = ff.mul(xf, xf)                                         # exact, fixed<52,48>
-        y = ff.add(xf, ff.mul(x2, p, out=FX(64, 62)), out=yfmt)
+        y = ff.add(xf, ff.mul(x2, p, out=_LN_TAIL_FMT), out=yfmt)
     else:
         half = ff.Fixed.from_raw(xi.raw, FX(26, 25))                # X/2: the same bytes
-        y = ff.add(ff.add(xf, half, out=FX(27, 25)), ff.mul(xf, p, out=FX(60, 56)), out=yfmt)
+        y = ff.add(ff.add(xf, half, out=_LOG2_HEAD_FMT), ff.mul(xf, p, out=_LOG2_TAIL_FMT),
+                   out=yfmt)
     if kname == "ln":
         ln2 = ff.Fixed.from_raw(np.array(round(_LN2 * 2 ** ln2fmt.exp)), ln2fmt)
         y = ff.add(y, ff.mul(ee, ln2, out=yfmt), out=yfmt)
     else:
         y = ff.add(y, ee, out=yfmt)
     return ff.where(_is_nan(x), m, ff.from_fixed(y))
+
+
+_I64, _U64 = np.int64, np.uint64
+
+
+def _wrap_words(v: np.ndarray, fmt: FX) -> np.ndarray:
+    """v (int64, in place) reduced modulo 2^size into the signed format ``fmt``: the low
+    ``size`` bits moved to the top and sign-extended back (what every op's wrap does)."""
+    sh = _I64(64 - fmt.size)
+    v <<= sh
+    v >>= sh
+    return v
+
+
+def _nan_select_words(b: np.ndarray, m: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``where(is_nan(x), m, y)`` on encodings: NaN lanes are |b| > 0x7f800000 (the same
+    lanes as ``is_nan``'s 2b > 0xff000000)."""
+    nan = (b & np.uint32(0x7FFFFFFF)) > np.uint32(_POS_INF_BITS)
+    return np.where(nan, m, y)
+
+
+def _log_reduce_words(mb: np.ndarray, e: ff.Fixed):
+    """(X, ee, small): ``_log_fixed``'s reduction on int64 words from m's encodings mb and
+    frexp's exponents e: X = wrap26((mb - 0x3e800000) 2^small - 2^24) (the ops' three 26-bit
+    wraps -- sub, << 1, sub -- are one, as reduction mod 2^26 commutes with + - and
+    doubling), ee = wrap16(e - small), small = mb < RN32(sqrt 2)/2's encoding."""
+    mb = np.asarray(mb).astype(_I64)
+    small = mb < _LOG_LO_BITS
+    s = small.astype(_I64)
+    X = mb
+    X -= _M_OFFSET
+    X <<= s
+    X -= _I64(1 << _XL_FMT.exp)
+    _wrap_words(X, _XI_FMT)
+    ee = np.subtract(e.raw, s, dtype=_I64)
+    _wrap_words(ee, e.fmt)
+    return X, ee, small
+
+
+def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
+    """``_log_fixed``'s exact-variant sum y (raw fixed<64,55>, int64) on words, the same
+    floors and wraps as its ops (``_log_reduce_words`` for X and ee).
+
+    Horner: p = wrap32(floor(p X / 2^24) + c) per step (|p| <= 2^31, |X| <= 2^25: the exact
+    product fits int64; the mul's and the add's 32-bit wraps are one).  ln: x2 = X^2 exact
+    (<= 2^50); floor(x2 p / 2^16) mod 2^64 as h p + floor(l p / 2^16) with x2 = h 2^16 + l
+    (h p wraps mod 2^64 like the op); y = X 2^31 + floor(t / 2^7) (X 2^38 has no bits below
+    2^7: the floor of the sum is this, |y| < 2^57); + floor(ee L / 2^9) mod 2^64 with
+    ln 2 = L 2^-64 split at 2^32 the same way.  log2: wrap27(3X) at 2^-25 (the 1.5 X sum),
+    X p 2^2 at 2^-56 (no wrap: |X p| <= 2^56), their sum floored to 2^-55 = wrap27(3X) 2^30
+    + X p 2 exactly; + ee 2^55 mod 2^64."""
+    pfmt, yfmt, ln2fmt = _LOG_FMTS["exact"]
+    coef = [int(c.raw) for c in _fixed_coefficients(kname, "exact")]
+    X, ee, _ = _log_reduce_words(mb, e)
+    sh = _I64(_XL_FMT.exp)                         # p (2^-30) X (2^-24) -> 2^-30
+    p = X * _I64(coef[-1])
+    p >>= sh
+    p += _I64(coef[-2])
+    _wrap_words(p, pfmt)
+    for c in coef[-3::-1]:
+        p *= X
+        p >>= sh
+        p += _I64(c)
+        _wrap_words(p, pfmt)
+    if kname == "ln":
+        x2 = X * X                                 # fixed<52,48>, exact
+        x2_exp = 2 * _XL_FMT.exp
+        t_sh = x2_exp + pfmt.exp - _LN_TAIL_FMT.exp  # to fixed<64,62>
+        lo = x2 & _I64((1 << t_sh) - 1)
+        x2 >>= _I64(t_sh)
+        x2 *= p                                    # h p, wraps mod 2^64 like the op
+        lo *= p
+        lo >>= _I64(t_sh)
+        x2 += lo                                   # t, fixed<64,62>
+        x2 >>= _I64(_LN_TAIL_FMT.exp - yfmt.exp)
+        y = X << _I64(yfmt.exp - _XL_FMT.exp)
+        y += x2
+        L = round(_LN2 * 2 ** ln2fmt.exp)
+        l_sh = ln2fmt.exp - yfmt.exp               # ee L (2^-64) -> 2^-55
+        lo = ee * _I64(L & 0xFFFFFFFF)             # |.| < 2^47
+        lo >>= _I64(l_sh)
+        y += lo
+        hi = ee.view(_U64) * _U64((L >> 32) << (32 - l_sh))
+        y.view(_U64)[...] += hi                    # mod 2^64
+    else:
+        three = X * _I64(3)                        # 1.5 X at 2^-25 = 3X, fixed<27,25>
+        _wrap_words(three, _LOG2_HEAD_FMT)
+        three <<= _I64(yfmt.exp - _LOG2_HEAD_FMT.exp)
+        y = p
+        y *= X
+        y <<= _I64(yfmt.exp - _XL_FMT.exp - pfmt.exp)  # X p 2^2 (2^-56) floored to 2^-55
+        y += three
+        y.view(_U64)[...] += ee.view(_U64) << _U64(yfmt.exp)
+    return y
 
 
 #: pow's fast log2 keeps the binary32 kernel with flush-to-zero multiplies (evaluate(...,
