@@ -111,6 +111,7 @@ _LOG2E_RAW = round(_LOG2E * 2 ** 39)    # exact rational, rounded half-even
 
 _LOG_LO_BITS = 0x3F3504F3      # RN32(sqrt 2) / 2: frexp mantissas below it are doubled
 _DEFAULT_NAN = 0xFFC00000      # x86's default NaN (fixedfloat's invalid-operation result)
+_NEG_INF_BITS, _POS_INF_BITS = 0xFF800000, 0x7F800000
 _TWO_SPLIT = 4097.0            # Dekker's split constant 2^12 + 1 for a 24-bit significand
 
 #: Stated valid domains (binary32 values): where the precision targets hold.
@@ -122,6 +123,26 @@ DOMAINS = {
     "pow": (float(np.float32(1.4e-45)), float(np.finfo(F32).max)),   # x > 0; y with |y log2 x| <= 150
     "sqrt": (0.0, float(np.finfo(F32).max)),
 }
+
+
+# -- word-level twins' shared pieces (mathlib.word_level) ---------------------------------
+_I64, _U64 = np.int64, np.uint64
+
+
+def _wrap_words(v: np.ndarray, fmt: FX) -> np.ndarray:
+    """v (int64, in place) reduced modulo 2^size into the signed format ``fmt``: the low
+    ``size`` bits moved to the top and sign-extended back (what every op's wrap does)."""
+    sh = _I64(64 - fmt.size)
+    v <<= sh
+    v >>= sh
+    return v
+
+
+def _nan_select_words(b: np.ndarray, m: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``where(is_nan(x), m, y)`` on encodings: NaN lanes are |b| > 0x7f800000 (the same
+    lanes as ``is_nan``'s 2b > 0xff000000)."""
+    nan = (b & np.uint32(0x7FFFFFFF)) > np.uint32(_POS_INF_BITS)
+    return np.where(nan, m, y)
 
 
 def _c(v) -> ff.Float:
@@ -176,12 +197,51 @@ def _exp2_fixed(t: ff.Fixed, variant: str = "exact"):
     if entry["form"] != form or float.fromhex(entry["shift"]) != 0:
         raise ValueError(f"exp2/{variant} kernel has form {entry['form']!r}; the fixed-point "
                          f"evaluation needs {form!r} without shift")
+    if word_level():
+        k, u = _exp2_reduce_words(t)
+        p = horner_fixed(fixed_coefficients("exp2", variant, _PK_FMT), u, _PK_FMT)
+        if variant == "exact":
+            p = ff.Fixed(_one_plus_words(u.raw, p.raw), _PK_FMT, _trusted=True)
+        return ff.from_fixed(p), k
     k = ff.cast(t, _K_FMT, rounding="half_even")
     u = ff.cast(ff.sub(t, k, out=_U_FMT), _UK_FMT)
     p = horner_fixed(fixed_coefficients("exp2", variant, _PK_FMT), u, _PK_FMT)
     if variant == "exact":
         p = ff.add(_ONE_PK, ff.mul(u, p, out=_PK_FMT), out=_PK_FMT)
     return ff.from_fixed(p), k
+
+
+def _exp2_reduce_words(t: ff.Fixed):
+    """``_exp2_fixed``'s (k, u) on int64 words, t in a format with ``_U_FMT``'s fraction bits:
+    k = round-half-even(t) = floor((t + 1/2 - 2^-39 + (floor(t) & 1) 2^-39)) (with t =
+    q + r, r < 1 in units of 2^-39: r > 1/2 carries, r = 1/2 carries exactly when q is odd,
+    r < 1/2 does not, and no sum reaches q + 2); u = t - k (exact, |u| <= 1/2 whatever t's
+    value: no wrap into ``_U_FMT``), then floored to ``_UK_FMT``.  k: |t| < 256 for
+    fixed<48,39>, so k fits ``_K_FMT`` (no wrap).  Two fresh arrays (the outputs): a fresh
+    512 KB array costs ~10 in-place passes in page faults on this machine."""
+    if t.fmt.exp != _U_FMT.exp or t.fmt.size - t.fmt.exp > _K_FMT.size:
+        raise ValueError(f"_exp2_reduce_words: t must have {_U_FMT.exp} fraction bits and at "
+                         f"most {_K_FMT.size - 1} integer bits, got {t.fmt}")
+    sh = _I64(_U_FMT.exp)
+    k = t.raw >> sh
+    k &= _I64(1)
+    k += t.raw
+    k += _I64((1 << (_U_FMT.exp - 1)) - 1)
+    k >>= sh
+    u = k << sh
+    np.subtract(t.raw, u, out=u)
+    u >>= _I64(_U_FMT.exp - _UK_FMT.exp)
+    return ff.Fixed(k, _K_FMT, _trusted=True), ff.Fixed(u, _UK_FMT, _trusted=True)
+
+
+def _one_plus_words(u: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """1 + u P in ``_PK_FMT`` from the raw words of u (``_UK_FMT``) and P (``_PK_FMT``): the
+    product floored (|u P| < 2^61 in int64; |floor| <= 2^30 fits 32 bits) and the sum
+    wrapped to 32 bits, as ``add(_ONE_PK, mul(u, p, out=_PK_FMT), out=_PK_FMT)``."""
+    y = u * p
+    y >>= _I64(_UK_FMT.exp)
+    y += _I64(_ONE_PK.raw)
+    return _wrap_words(y, _PK_FMT)
 
 
 @_nearest
@@ -197,6 +257,8 @@ def exp2(x, variant: str = "exact") -> ff.Float:
     x = as_float32(x)
     nan = _is_nan(x)
     y, k = _exp2_fixed(x.to_fixed(_T2_FMT, rounding="half_even", overflow="saturate"), variant)
+    if word_level():
+        return ff.ldexp(ff.Float(_nan_select_words(x.bits, x.bits, y.bits), ff.FLOAT32), k)
     return ff.ldexp(ff.where(nan, x, y), k)              # ldexp quiets a NaN (k = 0 there)
 
 
@@ -217,9 +279,26 @@ def exp(x, variant: str = "exact") -> ff.Float:
     x = as_float32(x)
     nan = _is_nan(x)
     xf = x.to_fixed(_X_FMT, rounding="half_even", overflow="saturate")     # NaN -> 0
+    if word_level():
+        p, k = _exp2_fixed(ff.Fixed(_times_log2e_words(xf.raw), _T_FMT, _trusted=True), variant)
+        return ff.ldexp(ff.Float(_nan_select_words(x.bits, x.bits, p.bits), ff.FLOAT32), k)
     t = ff.mul(xf, ff.Fixed.from_raw(np.array(_LOG2E_RAW), _LOG2E_FMT), out=_T_FMT)
     p, k = _exp2_fixed(t, variant)
     return ff.ldexp(ff.where(nan, x, p), k)          # ldexp quiets a NaN lane (k = 0 there)
+
+
+def _times_log2e_words(xf: np.ndarray) -> np.ndarray:
+    """``mul(xf, log2e, out=_T_FMT)`` on int64 words: floor(xf L / 2^s), s = 32 + 39 - 39,
+    with L = Lh 2^20 + Ll: floor((xf Lh 2^20 + xf Ll) / 2^s) = floor((xf Lh + floor(xf Ll /
+    2^20)) / 2^(s - 20)) (|xf| <= 2^39 from _X_FMT, so both products and their sum are below
+    2^60); |t| <= 128 log2 e < 2^8, inside _T_FMT: no wrap."""
+    s = _X_FMT.exp + _LOG2E_FMT.exp - _T_FMT.exp
+    lo = xf * _I64(_LOG2E_RAW & 0xFFFFF)
+    lo >>= _I64(20)
+    t = xf * _I64(_LOG2E_RAW >> 20)
+    t += lo
+    t >>= _I64(s - 20)
+    return t
 
 
 # -- log2 / log ------------------------------------------------------------------------------
@@ -260,9 +339,6 @@ def _log_specials(x: ff.Float, y: ff.Float) -> ff.Float:
     y = ff.where(ff.shift(b, 1, left=True) == 0, _c(-np.inf), y)
     y = ff.where(ff.flag_and(b > 0x80000000, b <= 0xFF800000), const(_DEFAULT_NAN, bits=True), y)
     return ff.where(b == 0x7F800000, _c(np.inf), y)
-
-
-_NEG_INF_BITS, _POS_INF_BITS = 0xFF800000, 0x7F800000
 
 
 def _log_specials_words(b: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -368,40 +444,19 @@ def _log_fixed(x: ff.Float, kname: str, variant: str) -> ff.Float:
     return ff.where(_is_nan(x), m, ff.from_fixed(y))
 
 
-_I64, _U64 = np.int64, np.uint64
-
-
-def _wrap_words(v: np.ndarray, fmt: FX) -> np.ndarray:
-    """v (int64, in place) reduced modulo 2^size into the signed format ``fmt``: the low
-    ``size`` bits moved to the top and sign-extended back (what every op's wrap does)."""
-    sh = _I64(64 - fmt.size)
-    v <<= sh
-    v >>= sh
-    return v
-
-
-def _nan_select_words(b: np.ndarray, m: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """``where(is_nan(x), m, y)`` on encodings: NaN lanes are |b| > 0x7f800000 (the same
-    lanes as ``is_nan``'s 2b > 0xff000000)."""
-    nan = (b & np.uint32(0x7FFFFFFF)) > np.uint32(_POS_INF_BITS)
-    return np.where(nan, m, y)
-
-
 def _log_reduce_words(mb: np.ndarray, e: ff.Fixed):
     """(X, ee, small): ``_log_fixed``'s reduction on int64 words from m's encodings mb and
     frexp's exponents e: X = wrap26((mb - 0x3e800000) 2^small - 2^24) (the ops' three 26-bit
     wraps -- sub, << 1, sub -- are one, as reduction mod 2^26 commutes with + - and
     doubling), ee = wrap16(e - small), small = mb < RN32(sqrt 2)/2's encoding."""
-    mb = np.asarray(mb).astype(_I64)
-    small = mb < _LOG_LO_BITS
-    s = small.astype(_I64)
-    X = mb
+    X = np.asarray(mb).astype(_I64)
+    small = X < _LOG_LO_BITS
+    ee = np.subtract(e.raw, small, dtype=_I64)
+    _wrap_words(ee, e.fmt)
     X -= _M_OFFSET
-    X <<= s
+    np.left_shift(X, small, out=X)
     X -= _I64(1 << _XL_FMT.exp)
     _wrap_words(X, _XI_FMT)
-    ee = np.subtract(e.raw, s, dtype=_I64)
-    _wrap_words(ee, e.fmt)
     return X, ee, small
 
 
@@ -416,7 +471,8 @@ def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
     2^7: the floor of the sum is this, |y| < 2^57); + floor(ee L / 2^9) mod 2^64 with
     ln 2 = L 2^-64 split at 2^32 the same way.  log2: wrap27(3X) at 2^-25 (the 1.5 X sum),
     X p 2^2 at 2^-56 (no wrap: |X p| <= 2^56), their sum floored to 2^-55 = wrap27(3X) 2^30
-    + X p 2 exactly; + ee 2^55 mod 2^64."""
+    + X p 2 exactly; + ee 2^55 mod 2^64.  In place where the words allow (module-level
+    note at ``_exp2_reduce_words`` on fresh arrays)."""
     pfmt, yfmt, ln2fmt = _LOG_FMTS["exact"]
     coef = [int(c.raw) for c in _fixed_coefficients(kname, "exact")]
     X, ee, _ = _log_reduce_words(mb, e)
@@ -431,34 +487,36 @@ def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
         p += _I64(c)
         _wrap_words(p, pfmt)
     if kname == "ln":
-        x2 = X * X                                 # fixed<52,48>, exact
-        x2_exp = 2 * _XL_FMT.exp
-        t_sh = x2_exp + pfmt.exp - _LN_TAIL_FMT.exp  # to fixed<64,62>
-        lo = x2 & _I64((1 << t_sh) - 1)
-        x2 >>= _I64(t_sh)
-        x2 *= p                                    # h p, wraps mod 2^64 like the op
+        t = X * X                                  # x2, fixed<52,48>, exact
+        t_sh = _I64(2 * _XL_FMT.exp + pfmt.exp - _LN_TAIL_FMT.exp)   # to fixed<64,62>
+        lo = t & _I64((1 << int(t_sh)) - 1)
+        t >>= t_sh
+        t *= p                                     # h p, wraps mod 2^64 like the op
         lo *= p
-        lo >>= _I64(t_sh)
-        x2 += lo                                   # t, fixed<64,62>
-        x2 >>= _I64(_LN_TAIL_FMT.exp - yfmt.exp)
-        y = X << _I64(yfmt.exp - _XL_FMT.exp)
-        y += x2
+        lo >>= t_sh
+        t += lo                                    # x2 p, fixed<64,62>
+        t >>= _I64(_LN_TAIL_FMT.exp - yfmt.exp)
+        y = X
+        y <<= _I64(yfmt.exp - _XL_FMT.exp)
+        y += t
         L = round(_LN2 * 2 ** ln2fmt.exp)
         l_sh = ln2fmt.exp - yfmt.exp               # ee L (2^-64) -> 2^-55
-        lo = ee * _I64(L & 0xFFFFFFFF)             # |.| < 2^47
+        np.multiply(ee, _I64(L & 0xFFFFFFFF), out=lo)   # |.| < 2^47
         lo >>= _I64(l_sh)
         y += lo
-        hi = ee.view(_U64) * _U64((L >> 32) << (32 - l_sh))
+        hi = t.view(_U64)
+        np.multiply(ee.view(_U64), _U64((L >> 32) << (32 - l_sh)), out=hi)
         y.view(_U64)[...] += hi                    # mod 2^64
     else:
-        three = X * _I64(3)                        # 1.5 X at 2^-25 = 3X, fixed<27,25>
-        _wrap_words(three, _LOG2_HEAD_FMT)
-        three <<= _I64(yfmt.exp - _LOG2_HEAD_FMT.exp)
         y = p
         y *= X
         y <<= _I64(yfmt.exp - _XL_FMT.exp - pfmt.exp)  # X p 2^2 (2^-56) floored to 2^-55
-        y += three
-        y.view(_U64)[...] += ee.view(_U64) << _U64(yfmt.exp)
+        X *= _I64(3)                               # 1.5 X at 2^-25 = 3X, fixed<27,25>
+        _wrap_words(X, _LOG2_HEAD_FMT)
+        X <<= _I64(yfmt.exp - _LOG2_HEAD_FMT.exp)
+        y += X
+        ee.view(_U64)[...] <<= _U64(yfmt.exp)
+        y.view(_U64)[...] += ee.view(_U64)
     return y
 
 
