@@ -63,6 +63,11 @@ import numpy as np
 
 import fixedfloat as ff
 
+from fixedfloat.float_fast import path_for
+from fixedfloat.floating import ftz_enabled
+from fixedfloat.rounding import current_rounding
+
+from . import kernel_forms
 from .bits import bits_as_fixed, is_nan as _is_nan
 from .fixed_kernels import fixed_coefficients, horner_fixed
 from .polynomial import as_float32, check_variant, const, evaluate, horner, kernel
@@ -158,10 +163,51 @@ def _nearest(fn):
     return wrapped
 
 
-def _clamp_keep_nan(x: ff.Float, lo: float, hi: float) -> ff.Float:
+class _FloatArith:
+    """What pow's binary32 program is made of on ``Float``: the PE's operations."""
+    const = staticmethod(_c)
+    horner = staticmethod(horner)
+    where = staticmethod(ff.where)
+    flag_and = staticmethod(ff.flag_and)
+    flag_or = staticmethod(ff.flag_or)
+    flag_not = staticmethod(ff.flag_not)
+    floor = staticmethod(ff.floor)
+    bits_const = staticmethod(lambda b: const(b, bits=True))
+    as_float = staticmethod(lambda v: v)          # a Float for the steps that stay ff ops
+    of_float = staticmethod(lambda v: v)
+
+
+class _NativeArith:
+    """The same program on numpy float32 arrays.  Where ``_native_binary32()`` holds the
+    fast engine's binary32 + - * / and compares ARE these numpy operations
+    (``float_fast.path_for`` "native32"), its floor np.floor, its abs / neg the sign-bit
+    and / xor that np.abs / np.negative are, its where a select: every step gives the same
+    bits, without the per-op dispatch."""
+    const = staticmethod(F32)
+    horner = staticmethod(kernel_forms.horner)
+    where = staticmethod(np.where)
+    flag_and = staticmethod(lambda *a: functools.reduce(np.logical_and, a))
+    flag_or = staticmethod(lambda *a: functools.reduce(np.logical_or, a))
+    flag_not = staticmethod(np.logical_not)
+    floor = staticmethod(np.floor)
+    bits_const = staticmethod(lambda b: np.uint32(b).view(F32))
+    as_float = staticmethod(lambda v: ff.Float(np.asarray(v, F32).view(np.uint32), ff.FLOAT32))
+    of_float = staticmethod(lambda v: v.bits.view(F32))
+
+
+def _native_binary32() -> bool:
+    """True where a twin may run binary32 + - * / as numpy float32 ops (``word_level()``,
+    the current mode round-to-nearest-even, no flush-to-zero: the fast engine's native
+    path for every one of them)."""
+    mode, ftz = current_rounding(), ftz_enabled()
+    return word_level() and all(path_for(op, ff.FLOAT32, mode, ftz) == "native32"
+                                for op in ("add", "sub", "mul", "div"))
+
+
+def _clamp_keep_nan(x, lo: float, hi: float, k=_FloatArith):
     """x clamped to [lo, hi] by compare and select (a NaN stays NaN, unlike fmin/fmax)."""
-    x = ff.where(x > hi, _c(hi), x)
-    return ff.where(x < lo, _c(lo), x)
+    x = k.where(x > hi, k.const(hi), x)
+    return k.where(x < lo, k.const(lo), x)
 
 
 # -- exp2 / exp ------------------------------------------------------------------------------
@@ -320,6 +366,12 @@ def _log_reduce(x: ff.Float):
     m >= 0 and NaN m; for x < 0 u differs from a float compare's, but those lanes are
     replaced by the special values); e converts to binary32 by ``_int_float``."""
     m, e = ff.frexp(x)
+    if word_level():
+        small, ee = _halving_words(m.bits, e)
+        ub = m.bits + (small.astype(np.uint32) << np.uint32(ff.FLOAT32.man_bits))  # no wrap:
+        # small lanes have bits < 0x3f3504f3
+        eb = (ee + _I64(_MAGIC_BITS)).astype(np.uint32)              # mod 2^32, as _int_float
+        return ff.Float(ub, ff.FLOAT32), ff.Float(eb, ff.FLOAT32) - _c(_MAGIC)
     small = bits_as_fixed(m) < _LOG_LO_BITS
     n = ff.where(small, ff.Fixed.from_raw(np.array(1), FX(2, 0)),
                  ff.Fixed.from_raw(np.array(0), FX(2, 0)))
@@ -444,15 +496,21 @@ def _log_fixed(x: ff.Float, kname: str, variant: str) -> ff.Float:
     return ff.where(_is_nan(x), m, ff.from_fixed(y))
 
 
+def _halving_words(mb: np.ndarray, e: ff.Fixed):
+    """(small, ee) of ``_log_reduce``: small = mb < RN32(sqrt 2)/2's encoding (m's
+    encodings mb compared as integers), ee = wrap16(e - small) in frexp's exponent format."""
+    small = mb < _LOG_LO_BITS
+    ee = np.subtract(e.raw, small, dtype=_I64)
+    return small, _wrap_words(ee, e.fmt)
+
+
 def _log_reduce_words(mb: np.ndarray, e: ff.Fixed):
     """(X, ee, small): ``_log_fixed``'s reduction on int64 words from m's encodings mb and
     frexp's exponents e: X = wrap26((mb - 0x3e800000) 2^small - 2^24) (the ops' three 26-bit
     wraps -- sub, << 1, sub -- are one, as reduction mod 2^26 commutes with + - and
     doubling), ee = wrap16(e - small), small = mb < RN32(sqrt 2)/2's encoding."""
     X = np.asarray(mb).astype(_I64)
-    small = X < _LOG_LO_BITS
-    ee = np.subtract(e.raw, small, dtype=_I64)
-    _wrap_words(ee, e.fmt)
+    small, ee = _halving_words(X, e)
     X -= _M_OFFSET
     np.left_shift(X, small, out=X)
     X -= _I64(1 << _XL_FMT.exp)
@@ -558,46 +616,49 @@ def _fast_two_sum(a, b):
     return s, b - (s - a)
 
 
-def _split(a):
+def _split(a, k=_FloatArith):
     """(hi, lo), hi with 12 significant bits, hi + lo = a exactly (|a| < 2^115)."""
-    c = a * _c(_TWO_SPLIT)
+    c = a * k.const(_TWO_SPLIT)
     hi = c - (c - a)
     return hi, a - hi
 
 
-def _two_prod(a, b):
+def _two_prod(a, b, k=_FloatArith):
     """(p, err) with p = RN(a b) and p + err = a b exactly (no underflow, no overflow)."""
     p = a * b
-    ah, al = _split(a)
-    bh, bl = _split(b)
+    ah, al = _split(a, k)
+    bh, bl = _split(b, k)
     err = (((ah * bh - p) + ah * bl) + al * bh) + al * bl
     return p, err
 
 
-def _log2_hilo(ax: ff.Float):
+def _log2_hilo(ax: ff.Float, k=_FloatArith):
     """log2(ax) as (hi, lo) to about 2^-32 relative (2^-32.7 measured on [1/2, 2]), for
-    finite ax > 0."""
+    finite ax > 0.  ``k``: the arithmetic (``_NativeArith``: u, e and the result as float32
+    arrays)."""
     u, e = _log_reduce(ax)
-    one = _c(1.0)
+    if k is _NativeArith:
+        u, e = u.bits.view(F32), e.bits.view(F32)
+    one = k.const(1.0)
     f = u - one                                   # exact (Sterbenz)
     g = u + one
     g_lo = u - (g - one)                          # both steps exact: g + g_lo = u + 1
     s = f / g
-    p, pe = _two_prod(s, g)
+    p, pe = _two_prod(s, g, k)
     s_lo = (((f - p) - pe) - s * g_lo) / g        # s + s_lo = f / (u + 1) to ~2^-45
     # log2(u) = K s + K s^3 (1/3 + s^2/5 + ...): the main term and s^3 K/3 exactly as
     # pairs, only the remainder (< 2% of the tail, < 2^-12 of the total) rounded
-    z, zl = _two_prod(s, s)
-    s3, s3l = _two_prod(s, z)
+    z, zl = _two_prod(s, s, k)
+    s3, s3l = _two_prod(s, z, k)
     s3l = s3l + s * zl                            # s^3 = s3 + s3l
-    q = _c(_K3_LO) + z * horner(tuple(_c(c) for c in _K_SERIES[1:]), z)
-    th, tl = _two_prod(s3, _c(_K_SERIES[0]))      # s3 * RN32(K/3)
-    tl = tl + (s3 * q + s3l * _c(_K_SERIES[0]))
-    mh, ml = _two_prod(_c(_K_HI), s)
+    q = k.const(_K3_LO) + z * k.horner(tuple(k.const(c) for c in _K_SERIES[1:]), z)
+    th, tl = _two_prod(s3, k.const(_K_SERIES[0]), k)      # s3 * RN32(K/3)
+    tl = tl + (s3 * q + s3l * k.const(_K_SERIES[0]))
+    mh, ml = _two_prod(k.const(_K_HI), s, k)
     # s_lo enters through the derivative K (1 + s^2) of K (s + s^3/3)
-    ds = _c(_K_HI) * (s_lo + z * s_lo)
+    ds = k.const(_K_HI) * (s_lo + z * s_lo)
     h, l = _two_sum(mh, th)
-    l = l + (ml + ((ds + _c(_K_LO) * s) + tl))
+    l = l + (ml + ((ds + k.const(_K_LO) * s) + tl))
     lh, ll = _fast_two_sum(h, l)                  # log2(u), |lh| <= 1/2
     h, l0 = _two_sum(e, lh)
     return _fast_two_sum(h, l0 + ll)
@@ -617,42 +678,54 @@ def _exp2_hilo(th: ff.Float, tl: ff.Float) -> ff.Float:
     return ff.ldexp(p, k)
 
 
-def _is_int_odd(y: ff.Float):
+def _is_int_odd(y, k=_FloatArith):
     """(integer, odd) lane masks of a finite y (|y| >= 2^24 is an even integer)."""
-    is_int = ff.floor(y) == y
-    h = y * _c(0.5)
-    return is_int, ff.flag_and(is_int, ff.floor(h) != h)
+    is_int = k.floor(y) == y
+    h = y * k.const(0.5)
+    return is_int, k.flag_and(is_int, k.floor(h) != h)
 
 
 @_nearest
 def pow(x, y, variant: str = "exact") -> ff.Float:
-    """x^y, C99 Annex F special values (module docstring)."""
+    """x^y, C99 Annex F special values (module docstring).  Where ``_native_binary32()``
+    holds, the binary32 steps run as numpy float32 operations (``_NativeArith``: the same
+    bits), the integer and conversion steps as before."""
     check_variant(variant)
     x, y = as_float32(x), as_float32(y)
     x, y = _broadcast(x, y)
+    if not _native_binary32():
+        return _pow(x, y, variant, _FloatArith)
+    with np.errstate(all="ignore"):
+        r = _pow(x.bits.view(F32), y.bits.view(F32), variant, _NativeArith)
+    return ff.Float(r.view(np.uint32), ff.FLOAT32)
+
+
+def _pow(x, y, variant: str, k):
+    """pow's program on x, y of the arithmetic ``k`` (``_FloatArith`` or ``_NativeArith``)."""
     ax = abs(x)
     big = 2.0 ** 33                               # |y| >= 2^33 over/underflows unless |x| == 1
-    yc = _clamp_keep_nan(y, -big, big)
-    finite = ff.flag_and(ax > 0.0, ax < np.inf)
-    axs = ff.where(finite, ax, _c(1.0))           # keep the arithmetic of special lanes tame
+    yc = _clamp_keep_nan(y, -big, big, k)
+    finite = k.flag_and(ax > 0.0, ax < np.inf)
+    axs = k.as_float(k.where(finite, ax, k.const(1.0)))   # the special lanes kept tame
     if variant == "exact":
-        lh, ll = _log2_hilo(axs)
-        th, tl = _two_prod(yc, lh)
+        lh, ll = _log2_hilo(axs, k)
+        th, tl = _two_prod(yc, lh, k)
         tl = tl + yc * ll
         th, tl = _fast_two_sum(th, tl)
-        mag = _exp2_hilo(th, tl)
+        mag = k.of_float(_exp2_hilo(k.as_float(th), k.as_float(tl)))
     else:
-        mag = exp2(yc * _log2_fast(axs), "fast")
-    is_int, odd = _is_int_odd(yc)
-    mag = ff.where(ax == 1.0, _c(1.0), mag)       # pow(-1, +-inf) = 1, (-1)^n = +-1 exactly
-    mag = ff.where(ax == 0.0, ff.where(yc < 0.0, _c(np.inf), _c(0.0)), mag)
-    mag = ff.where(ax == np.inf, ff.where(yc < 0.0, _c(0.0), _c(np.inf)), mag)
-    sx = ff.where(x == 0.0, _c(1.0) / x, x)       # the sign of -0 shows as 1/-0 = -inf
+        mag = k.of_float(exp2(k.as_float(yc) * _log2_fast(axs), "fast"))
+    is_int, odd = _is_int_odd(yc, k)
+    one = k.const(1.0)
+    mag = k.where(ax == 1.0, one, mag)            # pow(-1, +-inf) = 1, (-1)^n = +-1 exactly
+    mag = k.where(ax == 0.0, k.where(yc < 0.0, k.const(np.inf), k.const(0.0)), mag)
+    mag = k.where(ax == np.inf, k.where(yc < 0.0, k.const(0.0), k.const(np.inf)), mag)
+    sx = k.where(x == 0.0, one / x, x)            # the sign of -0 shows as 1/-0 = -inf
     neg = sx < 0.0
-    r = ff.where(ff.flag_and(neg, odd), -mag, mag)
-    r = ff.where(ff.flag_and(neg, ff.flag_not(is_int), finite), const(_DEFAULT_NAN, bits=True), r)
-    r = ff.where(ff.flag_or(x != x, y != y), x + y, r)   # a quiet NaN (the first NaN operand)
-    return ff.where(ff.flag_or(y == 0.0, x == 1.0), _c(1.0), r)
+    r = k.where(k.flag_and(neg, odd), -mag, mag)
+    r = k.where(k.flag_and(neg, k.flag_not(is_int), finite), k.bits_const(_DEFAULT_NAN), r)
+    r = k.where(k.flag_or(x != x, y != y), x + y, r)    # a quiet NaN (the first NaN operand)
+    return k.where(k.flag_or(y == 0.0, x == 1.0), one, r)
 
 
 def _log2_fast(ax):
