@@ -110,30 +110,74 @@ def _assert_same(b, twin, ops):
 @pytest.mark.parametrize("name", UNARY)
 def test_twins_give_the_operations_bits(name, mode):
     b = _inputs(name)
-    with MODES[mode]():
-        twin, ops = _both(getattr(E, name), ff.Float(b, ff.FLOAT32))
-    _assert_same(b, twin, ops)
+    for variant in ("exact", "fast"):
+        with MODES[mode]():
+            twin, ops = _both(getattr(E, name), ff.Float(b, ff.FLOAT32), variant)
+        _assert_same(b, twin, ops)
+
+
+def _pow_pairs():
+    """(x, y) encodings: every special against every special; x at +-1 and its neighbours,
+    at the log split, 2, 1/2, tiny and huge, against y at the integers and half-integers of
+    [-8, 8], y's clamp at +-2^33, the odd / even edge at 2^24, over/underflow edges
+    (x = 2: y near 128, -149, -150), subnormal y, +-inf, NaN; 200,000 random pairs of
+    encodings; dense x over (0, 4] and y over [-30, 30], and negative x with integer y."""
+    rng = np.random.default_rng(SEED + 3)
+    sx, sy = np.meshgrid(SPECIALS, SPECIALS)
+    xs = np.concatenate([SPECIALS, _around([1.0, -1.0, 2.0, 0.5, -2.0, 3.0, 1e-30, 1e30], 2),
+                         _log_boundaries()[::97]])
+    n = np.arange(-16, 17) / 2.0
+    ys = np.concatenate([SPECIALS, _around(n, 1),
+                         _around([2.0 ** 33, -2.0 ** 33, 2.0 ** 24, -2.0 ** 24, 2.0 ** 23 + 1,
+                                  128.0, -149.0, -150.0, 127.5, -149.5, 1e-45, 1e-40], 2)])
+    gx, gy = np.meshgrid(xs, ys)
+    rnd = rng.integers(0, 1 << 32, (2, 200_000), dtype=np.uint64).astype(np.uint32)
+    dx = _bits(rng.uniform(0, 4, 50_000).astype(F32))
+    dy = _bits(rng.uniform(-30, 30, 50_000).astype(F32))
+    nx = _bits(-rng.uniform(0, 4, 20_000).astype(F32))
+    ny = _bits(rng.integers(-40, 40, 20_000).astype(F32))
+    x = np.concatenate([sx.ravel(), gx.ravel(), rnd[0], dx, nx])
+    y = np.concatenate([sy.ravel(), gy.ravel(), rnd[1], dy, ny])
+    return x, y
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_pow_twins_give_the_operations_bits(mode):
+    x, y = _pow_pairs()
+    for variant in ("exact", "fast"):
+        with MODES[mode]():
+            twin, ops = _both(E.pow, ff.Float(x, ff.FLOAT32), ff.Float(y, ff.FLOAT32), variant)
+        _assert_same(np.stack([x, y], 1), twin, ops)
 
 
 TWINS = {"log": ("_log_exact_words", "_log_specials_words"),
          "log2": ("_log_exact_words", "_log_specials_words"),
          "exp2": ("_exp2_reduce_words", "_one_plus_words"),
-         "exp": ("_times_log2e_words", "_exp2_reduce_words", "_one_plus_words")}
+         "exp": ("_times_log2e_words", "_exp2_reduce_words", "_one_plus_words"),
+         "pow": ("_halving_words", "_exp2_reduce_words", "_one_plus_words")}
 
 
-@pytest.mark.parametrize("name", UNARY)
+def _call(name, x, variant="exact"):
+    return getattr(E, name)(*((x, x) if name == "pow" else (x,)), variant)
+
+
+@pytest.mark.parametrize("name", UNARY + ("pow",))
 def test_the_twins_run_on_the_fast_engine(name, monkeypatch):
-    """The comparison above is not vacuous: each twin is called on the fast engine."""
+    """The comparisons above are not vacuous: each twin is called on the fast engine (and
+    pow's binary32 steps run on numpy arrays, ``_NativeArith``)."""
     calls = []
     for tw in TWINS[name]:
         real = getattr(E, tw)
         monkeypatch.setattr(E, tw, lambda *a, _r=real, _n=tw: calls.append(_n) or _r(*a))
+    real_pow = E._pow
+    monkeypatch.setattr(E, "_pow", lambda *a: calls.append(a[3].__name__) or real_pow(*a))
     with ff.engine("fast"):
-        getattr(E, name)(ff.Float(SPECIALS, ff.FLOAT32))
-    assert sorted(set(calls)) == sorted(TWINS[name])
+        _call(name, ff.Float(SPECIALS, ff.FLOAT32))
+    expect = TWINS[name] + (("_NativeArith",) if name == "pow" else ())
+    assert sorted(set(calls)) == sorted(expect)
 
 
-@pytest.mark.parametrize("name", UNARY)
+@pytest.mark.parametrize("name", UNARY + ("pow",))
 def test_counting_runs_the_operations(name, monkeypatch):
     """Under count_cycles() no twin runs and the cycles are the microcode engine's (which
     never runs a twin)."""
@@ -141,11 +185,12 @@ def test_counting_runs_the_operations(name, monkeypatch):
         raise AssertionError("a word-level twin ran while counting cycles")
     for tw in TWINS[name]:
         monkeypatch.setattr(E, tw, refuse)
+    monkeypatch.setattr(E, "_NativeArith", None)     # any use of it fails
     x = ff.Float(SPECIALS[:8], ff.FLOAT32)
     cycles = {}
     for eng in ("fast", "microcode"):
         with ff.engine(eng), ff.count_cycles() as c:
-            getattr(E, name)(x)
+            _call(name, x)
         cycles[eng] = c.cycles
     assert cycles["fast"] == cycles["microcode"] > 0
 
