@@ -464,8 +464,9 @@ def _log_fixed(x: ff.Float, kname: str, variant: str) -> ff.Float:
     pfmt, yfmt, ln2fmt = _LOG_FMTS[variant]
     coef = _fixed_coefficients(kname, variant)
     m, e = ff.frexp(x)
-    if variant == "exact" and word_level():
-        y = ff.Fixed(_log_exact_words(m.bits, e, kname), yfmt, _trusted=True)
+    if word_level():
+        words = _log_exact_words if variant == "exact" else _log_fast_words
+        y = ff.Fixed(words(m.bits, e, kname), yfmt, _trusted=True)
         return ff.Float(_nan_select_words(x.bits, m.bits, ff.from_fixed(y).bits), ff.FLOAT32)
     mb = bits_as_fixed(m)
     small = mb < _LOG_LO_BITS
@@ -496,6 +497,18 @@ def _log_fixed(x: ff.Float, kname: str, variant: str) -> ff.Float:
     return ff.where(_is_nan(x), m, ff.from_fixed(y))
 
 
+def _horner_step_words(p: np.ndarray, X: np.ndarray, c: int, sh: int, fmt: FX) -> None:
+    """p = wrap(floor(p X / 2^sh) + c) into the signed ``fmt``, in place: one Horner step
+    ``add(mul(p, X, out=fmt), c, out=fmt)`` (the mul's and the add's wraps are one).  With
+    w = p X + c 2^sh (exact in int64: the caller bounds |p X| < 2^62), floor(w / 2^sh) is
+    the sum, and its low ``size`` bits, sign-extended, are w's bits sh .. sh + size - 1:
+    w << (64 - size - sh) >> (64 - size)."""
+    p *= X
+    p += _I64(c << sh)
+    p <<= _I64(64 - fmt.size - sh)
+    p >>= _I64(64 - fmt.size)
+
+
 def _halving_words(mb: np.ndarray, e: ff.Fixed):
     """(small, ee) of ``_log_reduce``: small = mb < RN32(sqrt 2)/2's encoding (m's
     encodings mb compared as integers), ee = wrap16(e - small) in frexp's exponent format."""
@@ -518,12 +531,41 @@ def _log_reduce_words(mb: np.ndarray, e: ff.Fixed):
     return X, ee, small
 
 
+def _log_horner_words(mb: np.ndarray, e: ff.Fixed, kname: str, variant: str):
+    """(X, ee, P(X)) of ``_log_fixed`` on words: the reduction and the Horner loop."""
+    pfmt = _LOG_FMTS[variant][0]
+    coef = [int(c.raw) for c in _fixed_coefficients(kname, variant)]
+    X, ee, _ = _log_reduce_words(mb, e)
+    p = np.full_like(X, coef[-1])
+    for c in coef[-2::-1]:
+        _horner_step_words(p, X, c, _XL_FMT.exp, pfmt)
+    return X, ee, p
+
+
+def _log_fast_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
+    """``_log_fixed``'s fast-variant sum y (raw fixed<48,39>, int64) on words: Horner in
+    fixed<24,21> (``_horner_step_words``, |p X| <= 2^48); X P floored from 2^-45 to 2^-39
+    (|.| <= 2^42: no wrap); + ee L 2^15 (ln, ln 2 = L 2^-24) or ee 2^39 (log2), exact in
+    int64 (< 2^54), and the sum's one 48-bit wrap (the mul's wrap of the term and the add's
+    are one)."""
+    pfmt, yfmt, ln2fmt = _LOG_FMTS["fast"]
+    X, ee, y = _log_horner_words(mb, e, kname, "fast")
+    y *= X
+    y >>= _I64(_XL_FMT.exp + pfmt.exp - yfmt.exp)
+    if kname == "ln":
+        ee *= _I64(round(_LN2 * 2 ** ln2fmt.exp))
+        ee <<= _I64(yfmt.exp - ln2fmt.exp)
+    else:
+        ee <<= _I64(yfmt.exp)
+    y += ee
+    return _wrap_words(y, yfmt)
+
+
 def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
     """``_log_fixed``'s exact-variant sum y (raw fixed<64,55>, int64) on words, the same
     floors and wraps as its ops (``_log_reduce_words`` for X and ee).
 
-    Horner: p = wrap32(floor(p X / 2^24) + c) per step (|p| <= 2^31, |X| <= 2^25: the exact
-    product fits int64; the mul's and the add's 32-bit wraps are one).  ln: x2 = X^2 exact
+    Horner: ``_horner_step_words`` (|p| <= 2^31, |X| <= 2^25: |p X| <= 2^56).  ln: x2 = X^2 exact
     (<= 2^50); floor(x2 p / 2^16) mod 2^64 as h p + floor(l p / 2^16) with x2 = h 2^16 + l
     (h p wraps mod 2^64 like the op); y = X 2^31 + floor(t / 2^7) (X 2^38 has no bits below
     2^7: the floor of the sum is this, |y| < 2^57); + floor(ee L / 2^9) mod 2^64 with
@@ -532,18 +574,7 @@ def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
     + X p 2 exactly; + ee 2^55 mod 2^64.  In place where the words allow (module-level
     note at ``_exp2_reduce_words`` on fresh arrays)."""
     pfmt, yfmt, ln2fmt = _LOG_FMTS["exact"]
-    coef = [int(c.raw) for c in _fixed_coefficients(kname, "exact")]
-    X, ee, _ = _log_reduce_words(mb, e)
-    sh = _I64(_XL_FMT.exp)                         # p (2^-30) X (2^-24) -> 2^-30
-    p = X * _I64(coef[-1])
-    p >>= sh
-    p += _I64(coef[-2])
-    _wrap_words(p, pfmt)
-    for c in coef[-3::-1]:
-        p *= X
-        p >>= sh
-        p += _I64(c)
-        _wrap_words(p, pfmt)
+    X, ee, p = _log_horner_words(mb, e, kname, "exact")
     if kname == "ln":
         t = X * X                                  # x2, fixed<52,48>, exact
         t_sh = _I64(2 * _XL_FMT.exp + pfmt.exp - _LN_TAIL_FMT.exp)   # to fixed<64,62>

@@ -150,8 +150,8 @@ def test_pow_twins_give_the_operations_bits(mode):
         _assert_same(np.stack([x, y], 1), twin, ops)
 
 
-TWINS = {"log": ("_log_exact_words", "_log_specials_words"),
-         "log2": ("_log_exact_words", "_log_specials_words"),
+TWINS = {"log": ("_log_exact_words", "_log_fast_words", "_log_specials_words"),
+         "log2": ("_log_exact_words", "_log_fast_words", "_log_specials_words"),
          "exp2": ("_exp2_reduce_words", "_one_plus_words"),
          "exp": ("_times_log2e_words", "_exp2_reduce_words", "_one_plus_words"),
          "pow": ("_halving_words", "_exp2_reduce_words", "_one_plus_words")}
@@ -163,7 +163,8 @@ def _call(name, x, variant="exact"):
 
 @pytest.mark.parametrize("name", UNARY + ("pow",))
 def test_the_twins_run_on_the_fast_engine(name, monkeypatch):
-    """The comparisons above are not vacuous: each twin is called on the fast engine (and
+    """The comparisons above are not vacuous: each twin is called on the fast engine by one
+    variant or the other (and
     pow's binary32 steps run on numpy arrays, ``_NativeArith``)."""
     calls = []
     for tw in TWINS[name]:
@@ -172,7 +173,8 @@ def test_the_twins_run_on_the_fast_engine(name, monkeypatch):
     real_pow = E._pow
     monkeypatch.setattr(E, "_pow", lambda *a: calls.append(a[3].__name__) or real_pow(*a))
     with ff.engine("fast"):
-        _call(name, ff.Float(SPECIALS, ff.FLOAT32))
+        for variant in ("exact", "fast"):
+            _call(name, ff.Float(SPECIALS, ff.FLOAT32), variant)
     expect = TWINS[name] + (("_NativeArith",) if name == "pow" else ())
     assert sorted(set(calls)) == sorted(expect)
 
@@ -189,10 +191,12 @@ def test_counting_runs_the_operations(name, monkeypatch):
     x = ff.Float(SPECIALS[:8], ff.FLOAT32)
     cycles = {}
     for eng in ("fast", "microcode"):
-        with ff.engine(eng), ff.count_cycles() as c:
-            _call(name, x)
-        cycles[eng] = c.cycles
-    assert cycles["fast"] == cycles["microcode"] > 0
+        for variant in ("exact", "fast"):
+            with ff.engine(eng), ff.count_cycles() as c:
+                _call(name, x, variant)
+            cycles[eng, variant] = c.cycles
+    for variant in ("exact", "fast"):
+        assert cycles["fast", variant] == cycles["microcode", variant] > 0
 
 
 def test_exp2_fixed_twin_gives_k_and_the_kernel_bits():
