@@ -57,6 +57,7 @@ its callable (``pow`` takes ``(x, y)``).
 from __future__ import annotations
 
 import functools
+import threading
 from fractions import Fraction
 
 import numpy as np
@@ -132,6 +133,24 @@ DOMAINS = {
 
 # -- word-level twins' shared pieces (mathlib.word_level) ---------------------------------
 _I64, _U64 = np.int64, np.uint64
+
+
+_WORK = threading.local()
+
+
+def _work(slot: int, shape) -> np.ndarray:
+    """A reusable int64 work array of ``shape`` (uninitialised; per thread, by ``slot``) for
+    a twin's temporaries that never leave it.  Why: a fresh 2^16-lane int64 array costs its
+    page faults on every call (the allocator returns the freed heap top to the system), as
+    much as 10-15 in-place passes on this machine, more under load."""
+    bufs = getattr(_WORK, "bufs", None)
+    if bufs is None:
+        bufs = _WORK.bufs = {}
+    n = int(np.prod(shape, dtype=np.int64))
+    a = bufs.get(slot)
+    if a is None or a.size < n:
+        a = bufs[slot] = np.empty(n, _I64)
+    return a[:n].reshape(shape)
 
 
 def _wrap_words(v: np.ndarray, fmt: FX) -> np.ndarray:
@@ -339,7 +358,7 @@ def _times_log2e_words(xf: np.ndarray) -> np.ndarray:
     2^20)) / 2^(s - 20)) (|xf| <= 2^39 from _X_FMT, so both products and their sum are below
     2^60); |t| <= 128 log2 e < 2^8, inside _T_FMT: no wrap."""
     s = _X_FMT.exp + _LOG2E_FMT.exp - _T_FMT.exp
-    lo = xf * _I64(_LOG2E_RAW & 0xFFFFF)
+    lo = np.multiply(xf, _I64(_LOG2E_RAW & 0xFFFFF), out=_work(4, np.shape(xf)))
     lo >>= _I64(20)
     t = xf * _I64(_LOG2E_RAW >> 20)
     t += lo
@@ -513,7 +532,7 @@ def _halving_words(mb: np.ndarray, e: ff.Fixed):
     """(small, ee) of ``_log_reduce``: small = mb < RN32(sqrt 2)/2's encoding (m's
     encodings mb compared as integers), ee = wrap16(e - small) in frexp's exponent format."""
     small = mb < _LOG_LO_BITS
-    ee = np.subtract(e.raw, small, dtype=_I64)
+    ee = np.subtract(e.raw, small, out=_work(1, small.shape), dtype=_I64)
     return small, _wrap_words(ee, e.fmt)
 
 
@@ -522,7 +541,8 @@ def _log_reduce_words(mb: np.ndarray, e: ff.Fixed):
     frexp's exponents e: X = wrap26((mb - 0x3e800000) 2^small - 2^24) (the ops' three 26-bit
     wraps -- sub, << 1, sub -- are one, as reduction mod 2^26 commutes with + - and
     doubling), ee = wrap16(e - small), small = mb < RN32(sqrt 2)/2's encoding."""
-    X = np.asarray(mb).astype(_I64)
+    X = _work(0, np.shape(mb))
+    np.copyto(X, mb)
     small, ee = _halving_words(X, e)
     X -= _M_OFFSET
     np.left_shift(X, small, out=X)
@@ -536,7 +556,8 @@ def _log_horner_words(mb: np.ndarray, e: ff.Fixed, kname: str, variant: str):
     pfmt = _LOG_FMTS[variant][0]
     coef = [int(c.raw) for c in _fixed_coefficients(kname, variant)]
     X, ee, _ = _log_reduce_words(mb, e)
-    p = np.full_like(X, coef[-1])
+    p = _work(2, X.shape)
+    p.fill(coef[-1])
     for c in coef[-2::-1]:
         _horner_step_words(p, X, c, _XL_FMT.exp, pfmt)
     return X, ee, p
@@ -549,8 +570,8 @@ def _log_fast_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
     int64 (< 2^54), and the sum's one 48-bit wrap (the mul's wrap of the term and the add's
     are one)."""
     pfmt, yfmt, ln2fmt = _LOG_FMTS["fast"]
-    X, ee, y = _log_horner_words(mb, e, kname, "fast")
-    y *= X
+    X, ee, p = _log_horner_words(mb, e, kname, "fast")
+    y = p * X
     y >>= _I64(_XL_FMT.exp + pfmt.exp - yfmt.exp)
     if kname == "ln":
         ee *= _I64(round(_LN2 * 2 ** ln2fmt.exp))
@@ -571,22 +592,21 @@ def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
     2^7: the floor of the sum is this, |y| < 2^57); + floor(ee L / 2^9) mod 2^64 with
     ln 2 = L 2^-64 split at 2^32 the same way.  log2: wrap27(3X) at 2^-25 (the 1.5 X sum),
     X p 2^2 at 2^-56 (no wrap: |X p| <= 2^56), their sum floored to 2^-55 = wrap27(3X) 2^30
-    + X p 2 exactly; + ee 2^55 mod 2^64.  In place where the words allow (module-level
-    note at ``_exp2_reduce_words`` on fresh arrays)."""
+    + X p 2 exactly; + ee 2^55 mod 2^64.  Temporaries in ``_work`` arrays, in place; y
+    is the one fresh array."""
     pfmt, yfmt, ln2fmt = _LOG_FMTS["exact"]
     X, ee, p = _log_horner_words(mb, e, kname, "exact")
     if kname == "ln":
-        t = X * X                                  # x2, fixed<52,48>, exact
+        t = np.multiply(X, X, out=_work(3, X.shape))    # x2, fixed<52,48>, exact
         t_sh = _I64(2 * _XL_FMT.exp + pfmt.exp - _LN_TAIL_FMT.exp)   # to fixed<64,62>
-        lo = t & _I64((1 << int(t_sh)) - 1)
+        lo = np.bitwise_and(t, _I64((1 << int(t_sh)) - 1), out=_work(4, X.shape))
         t >>= t_sh
         t *= p                                     # h p, wraps mod 2^64 like the op
         lo *= p
         lo >>= t_sh
         t += lo                                    # x2 p, fixed<64,62>
         t >>= _I64(_LN_TAIL_FMT.exp - yfmt.exp)
-        y = X
-        y <<= _I64(yfmt.exp - _XL_FMT.exp)
+        y = X << _I64(yfmt.exp - _XL_FMT.exp)
         y += t
         L = round(_LN2 * 2 ** ln2fmt.exp)
         l_sh = ln2fmt.exp - yfmt.exp               # ee L (2^-64) -> 2^-55
@@ -597,8 +617,7 @@ def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
         np.multiply(ee.view(_U64), _U64((L >> 32) << (32 - l_sh)), out=hi)
         y.view(_U64)[...] += hi                    # mod 2^64
     else:
-        y = p
-        y *= X
+        y = p * X
         y <<= _I64(yfmt.exp - _XL_FMT.exp - pfmt.exp)  # X p 2^2 (2^-56) floored to 2^-55
         X *= _I64(3)                               # 1.5 X at 2^-25 = 3X, fixed<27,25>
         _wrap_words(X, _LOG2_HEAD_FMT)
