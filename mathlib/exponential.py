@@ -50,6 +50,15 @@ Special values are C's libm's: exp/exp2 overflow -> +inf, underflow -> subnormal
 exp(-inf) = +0, exp(+inf) = +inf; log(+-0) = -inf, log(x < 0) = NaN (the default NaN),
 log(+inf) = +inf; NaN in -> quiet NaN out.
 
+Word-level twins (issue 15, ``mathlib.word_level``): where ``word_level()`` holds, the
+integer steps of log/log2 (``_log_exact_words``, ``_log_fast_words``), exp2/exp
+(``_exp2_reduce_words``, ``_one_plus_words``, ``_times_log2e_words``), ``_log_reduce`` and
+the specials' selects run on numpy int64 / uint32 words, and pow's binary32 steps as numpy
+float32 operations (``_NativeArith``, which the fast engine's binary32 nearest-even ops are),
+with the same bits (tests/mathlib/test_word_level_exponential.py); elsewhere (microcode, a
+cycle count, ``operations_only()``) the PE operations run unchanged.  Each twin sits beside
+the operations it mirrors, which makes this module ~820 lines.
+
 ``DOMAINS`` states each function's valid domain (where the precision targets hold; outside
 it results are the overflow/underflow/special values above).  ``FUNCTIONS`` maps each name to
 its callable (``pow`` takes ``(x, y)``).
@@ -223,18 +232,18 @@ def _native_binary32() -> bool:
                                 for op in ("add", "sub", "mul", "div"))
 
 
-def _clamp_keep_nan(x, lo: float, hi: float, k=_FloatArith):
+def _clamp_keep_nan(x, lo: float, hi: float, ar=_FloatArith):
     """x clamped to [lo, hi] by compare and select (a NaN stays NaN, unlike fmin/fmax)."""
-    x = k.where(x > hi, k.const(hi), x)
-    return k.where(x < lo, k.const(lo), x)
+    x = ar.where(x > hi, ar.const(hi), x)
+    return ar.where(x < lo, ar.const(lo), x)
 
 
 # -- exp2 / exp ------------------------------------------------------------------------------
 _MAGIC = 1.5 * 2.0 ** 23          # RN(x + MAGIC) - MAGIC = round-half-even(x) for |x| <= 2^22
-_MAGIC_BITS = 0x4B400000          # its encoding: RN(x + MAGIC) has the bits MAGIC_BITS + k
+_MAGIC_BITS = 0x4B400000          # its encoding: RN(x + MAGIC) has the bits MAGIC_BITS + ar
 
 
-#: exact exp2/exp: t (= x, or x log2 e) in fixed point, u = t - k exact, the exp2 kernel
+#: exact exp2/exp: t (= x, or x log2 e) in fixed point, u = t - ar exact, the exp2 kernel
 #: evaluated in fixed point (``_exp2_fixed``)
 _T2_FMT = FX(48, 39)           # x for exp2, saturated to |x| < 256 (NaN -> 0)
 _UK_FMT = FX(32, 31)           # u truncated to 31 fraction bits: the kernel's argument
@@ -282,8 +291,7 @@ def _exp2_reduce_words(t: ff.Fixed):
     q + r, r < 1 in units of 2^-39: r > 1/2 carries, r = 1/2 carries exactly when q is odd,
     r < 1/2 does not, and no sum reaches q + 2); u = t - k (exact, |u| <= 1/2 whatever t's
     value: no wrap into ``_U_FMT``), then floored to ``_UK_FMT``.  k: |t| < 256 for
-    fixed<48,39>, so k fits ``_K_FMT`` (no wrap).  Two fresh arrays (the outputs): a fresh
-    512 KB array costs ~10 in-place passes in page faults on this machine."""
+    fixed<48,39>, so k fits ``_K_FMT`` (no wrap).  In place on the two outputs."""
     if t.fmt.exp != _U_FMT.exp or t.fmt.size - t.fmt.exp > _K_FMT.size:
         raise ValueError(f"_exp2_reduce_words: t must have {_U_FMT.exp} fraction bits and at "
                          f"most {_K_FMT.size - 1} integer bits, got {t.fmt}")
@@ -320,11 +328,10 @@ def exp2(x, variant: str = "exact") -> ff.Float:
     result stays faithful)."""
     check_variant(variant)
     x = as_float32(x)
-    nan = _is_nan(x)
     y, k = _exp2_fixed(x.to_fixed(_T2_FMT, rounding="half_even", overflow="saturate"), variant)
     if word_level():
         return ff.ldexp(ff.Float(_nan_select_words(x.bits, x.bits, y.bits), ff.FLOAT32), k)
-    return ff.ldexp(ff.where(nan, x, y), k)              # ldexp quiets a NaN (k = 0 there)
+    return ff.ldexp(ff.where(_is_nan(x), x, y), k)              # ldexp quiets a NaN (k = 0 there)
 
 
 _U_FMT = FX(40, 39)              # |u| <= 1/2: u = t - k fits 1 sign + 39 fraction bits
@@ -342,14 +349,13 @@ def exp(x, variant: str = "exact") -> ff.Float:
     variant's kernel in fixed point; exact: faithful, as exp2's) and ldexp."""
     check_variant(variant)
     x = as_float32(x)
-    nan = _is_nan(x)
     xf = x.to_fixed(_X_FMT, rounding="half_even", overflow="saturate")     # NaN -> 0
     if word_level():
         p, k = _exp2_fixed(ff.Fixed(_times_log2e_words(xf.raw), _T_FMT, _trusted=True), variant)
         return ff.ldexp(ff.Float(_nan_select_words(x.bits, x.bits, p.bits), ff.FLOAT32), k)
     t = ff.mul(xf, ff.Fixed.from_raw(np.array(_LOG2E_RAW), _LOG2E_FMT), out=_T_FMT)
     p, k = _exp2_fixed(t, variant)
-    return ff.ldexp(ff.where(nan, x, p), k)          # ldexp quiets a NaN lane (k = 0 there)
+    return ff.ldexp(ff.where(_is_nan(x), x, p), k)          # ldexp quiets a NaN lane (k = 0 there)
 
 
 def _times_log2e_words(xf: np.ndarray) -> np.ndarray:
@@ -666,49 +672,49 @@ def _fast_two_sum(a, b):
     return s, b - (s - a)
 
 
-def _split(a, k=_FloatArith):
+def _split(a, ar=_FloatArith):
     """(hi, lo), hi with 12 significant bits, hi + lo = a exactly (|a| < 2^115)."""
-    c = a * k.const(_TWO_SPLIT)
+    c = a * ar.const(_TWO_SPLIT)
     hi = c - (c - a)
     return hi, a - hi
 
 
-def _two_prod(a, b, k=_FloatArith):
+def _two_prod(a, b, ar=_FloatArith):
     """(p, err) with p = RN(a b) and p + err = a b exactly (no underflow, no overflow)."""
     p = a * b
-    ah, al = _split(a, k)
-    bh, bl = _split(b, k)
+    ah, al = _split(a, ar)
+    bh, bl = _split(b, ar)
     err = (((ah * bh - p) + ah * bl) + al * bh) + al * bl
     return p, err
 
 
-def _log2_hilo(ax: ff.Float, k=_FloatArith):
+def _log2_hilo(ax: ff.Float, ar=_FloatArith):
     """log2(ax) as (hi, lo) to about 2^-32 relative (2^-32.7 measured on [1/2, 2]), for
-    finite ax > 0.  ``k``: the arithmetic (``_NativeArith``: u, e and the result as float32
+    finite ax > 0.  ``ar``: the arithmetic (``_NativeArith``: u, e and the result as float32
     arrays)."""
     u, e = _log_reduce(ax)
-    if k is _NativeArith:
+    if ar is _NativeArith:
         u, e = u.bits.view(F32), e.bits.view(F32)
-    one = k.const(1.0)
+    one = ar.const(1.0)
     f = u - one                                   # exact (Sterbenz)
     g = u + one
     g_lo = u - (g - one)                          # both steps exact: g + g_lo = u + 1
     s = f / g
-    p, pe = _two_prod(s, g, k)
+    p, pe = _two_prod(s, g, ar)
     s_lo = (((f - p) - pe) - s * g_lo) / g        # s + s_lo = f / (u + 1) to ~2^-45
     # log2(u) = K s + K s^3 (1/3 + s^2/5 + ...): the main term and s^3 K/3 exactly as
     # pairs, only the remainder (< 2% of the tail, < 2^-12 of the total) rounded
-    z, zl = _two_prod(s, s, k)
-    s3, s3l = _two_prod(s, z, k)
+    z, zl = _two_prod(s, s, ar)
+    s3, s3l = _two_prod(s, z, ar)
     s3l = s3l + s * zl                            # s^3 = s3 + s3l
-    q = k.const(_K3_LO) + z * k.horner(tuple(k.const(c) for c in _K_SERIES[1:]), z)
-    th, tl = _two_prod(s3, k.const(_K_SERIES[0]), k)      # s3 * RN32(K/3)
-    tl = tl + (s3 * q + s3l * k.const(_K_SERIES[0]))
-    mh, ml = _two_prod(k.const(_K_HI), s, k)
+    q = ar.const(_K3_LO) + z * ar.horner(tuple(ar.const(c) for c in _K_SERIES[1:]), z)
+    th, tl = _two_prod(s3, ar.const(_K_SERIES[0]), ar)      # s3 * RN32(K/3)
+    tl = tl + (s3 * q + s3l * ar.const(_K_SERIES[0]))
+    mh, ml = _two_prod(ar.const(_K_HI), s, ar)
     # s_lo enters through the derivative K (1 + s^2) of K (s + s^3/3)
-    ds = k.const(_K_HI) * (s_lo + z * s_lo)
+    ds = ar.const(_K_HI) * (s_lo + z * s_lo)
     h, l = _two_sum(mh, th)
-    l = l + (ml + ((ds + k.const(_K_LO) * s) + tl))
+    l = l + (ml + ((ds + ar.const(_K_LO) * s) + tl))
     lh, ll = _fast_two_sum(h, l)                  # log2(u), |lh| <= 1/2
     h, l0 = _two_sum(e, lh)
     return _fast_two_sum(h, l0 + ll)
@@ -728,11 +734,11 @@ def _exp2_hilo(th: ff.Float, tl: ff.Float) -> ff.Float:
     return ff.ldexp(p, k)
 
 
-def _is_int_odd(y, k=_FloatArith):
+def _is_int_odd(y, ar=_FloatArith):
     """(integer, odd) lane masks of a finite y (|y| >= 2^24 is an even integer)."""
-    is_int = k.floor(y) == y
-    h = y * k.const(0.5)
-    return is_int, k.flag_and(is_int, k.floor(h) != h)
+    is_int = ar.floor(y) == y
+    h = y * ar.const(0.5)
+    return is_int, ar.flag_and(is_int, ar.floor(h) != h)
 
 
 @_nearest
@@ -750,32 +756,32 @@ def pow(x, y, variant: str = "exact") -> ff.Float:
     return ff.Float(r.view(np.uint32), ff.FLOAT32)
 
 
-def _pow(x, y, variant: str, k):
-    """pow's program on x, y of the arithmetic ``k`` (``_FloatArith`` or ``_NativeArith``)."""
+def _pow(x, y, variant: str, ar):
+    """pow's program on x, y in the arithmetic ``ar`` (``_FloatArith`` or ``_NativeArith``)."""
     ax = abs(x)
     big = 2.0 ** 33                               # |y| >= 2^33 over/underflows unless |x| == 1
-    yc = _clamp_keep_nan(y, -big, big, k)
-    finite = k.flag_and(ax > 0.0, ax < np.inf)
-    axs = k.as_float(k.where(finite, ax, k.const(1.0)))   # the special lanes kept tame
+    yc = _clamp_keep_nan(y, -big, big, ar)
+    finite = ar.flag_and(ax > 0.0, ax < np.inf)
+    axs = ar.as_float(ar.where(finite, ax, ar.const(1.0)))   # the special lanes kept tame
     if variant == "exact":
-        lh, ll = _log2_hilo(axs, k)
-        th, tl = _two_prod(yc, lh, k)
+        lh, ll = _log2_hilo(axs, ar)
+        th, tl = _two_prod(yc, lh, ar)
         tl = tl + yc * ll
         th, tl = _fast_two_sum(th, tl)
-        mag = k.of_float(_exp2_hilo(k.as_float(th), k.as_float(tl)))
+        mag = ar.of_float(_exp2_hilo(ar.as_float(th), ar.as_float(tl)))
     else:
-        mag = k.of_float(exp2(k.as_float(yc) * _log2_fast(axs), "fast"))
-    is_int, odd = _is_int_odd(yc, k)
-    one = k.const(1.0)
-    mag = k.where(ax == 1.0, one, mag)            # pow(-1, +-inf) = 1, (-1)^n = +-1 exactly
-    mag = k.where(ax == 0.0, k.where(yc < 0.0, k.const(np.inf), k.const(0.0)), mag)
-    mag = k.where(ax == np.inf, k.where(yc < 0.0, k.const(0.0), k.const(np.inf)), mag)
-    sx = k.where(x == 0.0, one / x, x)            # the sign of -0 shows as 1/-0 = -inf
+        mag = ar.of_float(exp2(ar.as_float(yc) * _log2_fast(axs), "fast"))
+    is_int, odd = _is_int_odd(yc, ar)
+    one = ar.const(1.0)
+    mag = ar.where(ax == 1.0, one, mag)            # pow(-1, +-inf) = 1, (-1)^n = +-1 exactly
+    mag = ar.where(ax == 0.0, ar.where(yc < 0.0, ar.const(np.inf), ar.const(0.0)), mag)
+    mag = ar.where(ax == np.inf, ar.where(yc < 0.0, ar.const(0.0), ar.const(np.inf)), mag)
+    sx = ar.where(x == 0.0, one / x, x)            # the sign of -0 shows as 1/-0 = -inf
     neg = sx < 0.0
-    r = k.where(k.flag_and(neg, odd), -mag, mag)
-    r = k.where(k.flag_and(neg, k.flag_not(is_int), finite), k.bits_const(_DEFAULT_NAN), r)
-    r = k.where(k.flag_or(x != x, y != y), x + y, r)    # a quiet NaN (the first NaN operand)
-    return k.where(k.flag_or(y == 0.0, x == 1.0), one, r)
+    r = ar.where(ar.flag_and(neg, odd), -mag, mag)
+    r = ar.where(ar.flag_and(neg, ar.flag_not(is_int), finite), ar.bits_const(_DEFAULT_NAN), r)
+    r = ar.where(ar.flag_or(x != x, y != y), x + y, r)    # a quiet NaN (the first NaN operand)
+    return ar.where(ar.flag_or(y == 0.0, x == 1.0), one, r)
 
 
 def _log2_fast(ax):
