@@ -296,12 +296,12 @@ def _exp2_reduce_words(t: ff.Fixed):
         raise ValueError(f"_exp2_reduce_words: t must have {_U_FMT.exp} fraction bits and at "
                          f"most {_K_FMT.size - 1} integer bits, got {t.fmt}")
     sh = _I64(_U_FMT.exp)
-    k = t.raw >> sh
+    k = np.right_shift(t.raw, sh, out=np.empty(np.shape(t.raw), _I64))
     k &= _I64(1)
     k += t.raw
     k += _I64((1 << (_U_FMT.exp - 1)) - 1)
     k >>= sh
-    u = k << sh
+    u = np.left_shift(k, sh, out=np.empty_like(k))
     np.subtract(t.raw, u, out=u)
     u >>= _I64(_U_FMT.exp - _UK_FMT.exp)
     return ff.Fixed(k, _K_FMT, _trusted=True), ff.Fixed(u, _UK_FMT, _trusted=True)
@@ -311,7 +311,7 @@ def _one_plus_words(u: np.ndarray, p: np.ndarray) -> np.ndarray:
     """1 + u P in ``_PK_FMT`` from the raw words of u (``_UK_FMT``) and P (``_PK_FMT``): the
     product floored (|u P| < 2^61 in int64; |floor| <= 2^30 fits 32 bits) and the sum
     wrapped to 32 bits, as ``add(_ONE_PK, mul(u, p, out=_PK_FMT), out=_PK_FMT)``."""
-    y = u * p
+    y = np.multiply(u, p, out=np.empty(np.shape(u), _I64))
     y >>= _I64(_UK_FMT.exp)
     y += _I64(_ONE_PK.raw)
     return _wrap_words(y, _PK_FMT)
@@ -366,7 +366,7 @@ def _times_log2e_words(xf: np.ndarray) -> np.ndarray:
     s = _X_FMT.exp + _LOG2E_FMT.exp - _T_FMT.exp
     lo = np.multiply(xf, _I64(_LOG2E_RAW & 0xFFFFF), out=_work(4, np.shape(xf)))
     lo >>= _I64(20)
-    t = xf * _I64(_LOG2E_RAW >> 20)
+    t = np.multiply(xf, _I64(_LOG2E_RAW >> 20), out=np.empty(np.shape(xf), _I64))
     t += lo
     t >>= _I64(s - 20)
     return t
@@ -577,7 +577,7 @@ def _log_fast_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
     are one)."""
     pfmt, yfmt, ln2fmt = _LOG_FMTS["fast"]
     X, ee, p = _log_horner_words(mb, e, kname, "fast")
-    y = p * X
+    y = np.multiply(p, X, out=np.empty_like(X))
     y >>= _I64(_XL_FMT.exp + pfmt.exp - yfmt.exp)
     if kname == "ln":
         ee *= _I64(round(_LN2 * 2 ** ln2fmt.exp))
@@ -612,7 +612,7 @@ def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
         lo >>= t_sh
         t += lo                                    # x2 p, fixed<64,62>
         t >>= _I64(_LN_TAIL_FMT.exp - yfmt.exp)
-        y = X << _I64(yfmt.exp - _XL_FMT.exp)
+        y = np.left_shift(X, _I64(yfmt.exp - _XL_FMT.exp), out=np.empty_like(X))
         y += t
         L = round(_LN2 * 2 ** ln2fmt.exp)
         l_sh = ln2fmt.exp - yfmt.exp               # ee L (2^-64) -> 2^-55
@@ -623,7 +623,7 @@ def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
         np.multiply(ee.view(_U64), _U64((L >> 32) << (32 - l_sh)), out=hi)
         y.view(_U64)[...] += hi                    # mod 2^64
     else:
-        y = p * X
+        y = np.multiply(p, X, out=np.empty_like(X))
         y <<= _I64(yfmt.exp - _XL_FMT.exp - pfmt.exp)  # X p 2^2 (2^-56) floored to 2^-55
         X *= _I64(3)                               # 1.5 X at 2^-25 = 3X, fixed<27,25>
         _wrap_words(X, _LOG2_HEAD_FMT)
@@ -751,9 +751,10 @@ def pow(x, y, variant: str = "exact") -> ff.Float:
     x, y = _broadcast(x, y)
     if not _native_binary32():
         return _pow(x, y, variant, _FloatArith)
-    with np.errstate(all="ignore"):
-        r = _pow(x.bits.view(F32), y.bits.view(F32), variant, _NativeArith)
-    return ff.Float(r.view(np.uint32), ff.FLOAT32)
+    with np.errstate(all="ignore"):        # (1-d: numpy turns 0-d results into scalars)
+        r = _pow(np.atleast_1d(x.bits).view(F32), np.atleast_1d(y.bits).view(F32), variant,
+                 _NativeArith)
+    return ff.Float(r.view(np.uint32).reshape(x.shape), ff.FLOAT32)
 
 
 def _pow(x, y, variant: str, ar):
@@ -771,6 +772,13 @@ def _pow(x, y, variant: str, ar):
         mag = ar.of_float(_exp2_hilo(ar.as_float(th), ar.as_float(tl)))
     else:
         mag = ar.of_float(exp2(ar.as_float(yc) * _log2_fast(axs), "fast"))
+    if ar is _NativeArith:
+        return _pow_specials_sparse(x, y, yc, ax, finite, mag)
+    return _pow_specials(x, y, yc, ax, finite, mag, ar)
+
+
+def _pow_specials(x, y, yc, ax, finite, mag, ar):
+    """C99 Annex F's special cases of pow on top of the magnitude ``mag`` (``_pow``'s names)."""
     is_int, odd = _is_int_odd(yc, ar)
     one = ar.const(1.0)
     mag = ar.where(ax == 1.0, one, mag)            # pow(-1, +-inf) = 1, (-1)^n = +-1 exactly
@@ -782,6 +790,25 @@ def _pow(x, y, variant: str, ar):
     r = ar.where(ar.flag_and(neg, ar.flag_not(is_int), finite), ar.bits_const(_DEFAULT_NAN), r)
     r = ar.where(ar.flag_or(x != x, y != y), x + y, r)    # a quiet NaN (the first NaN operand)
     return ar.where(ar.flag_or(y == 0.0, x == 1.0), one, r)
+
+
+def _pow_specials_sparse(x, y, yc, ax, finite, mag):
+    """``_pow_specials`` on float32 arrays, run only on the lanes where it can differ from
+    ``mag`` (mag's own array receives them): every other lane has 0 < x < inf, x != 1 and
+    y neither 0 nor NaN, where each select keeps mag (|x| is not 0, 1 or inf; x > 0 so the
+    sign tests are false; no NaN; no y == 0 or x == 1).  Those lanes from the encodings:
+    bits(x) - 1 < 0x7f7fffff (mod 2^32) and |bits(y)| - 1 < 0x7f800000."""
+    xb, yb = x.view(np.uint32), y.view(np.uint32)
+    keep = (xb - np.uint32(1)) < np.uint32(0x7F7FFFFF)
+    keep &= xb != np.uint32(0x3F800000)
+    ya = yb & np.uint32(0x7FFFFFFF)
+    ya -= np.uint32(1)
+    keep &= ya < np.uint32(_POS_INF_BITS)
+    sel = ~keep
+    if sel.any():
+        mag[sel] = _pow_specials(x[sel], y[sel], yc[sel], ax[sel], finite[sel], mag[sel],
+                                 _NativeArith)
+    return mag
 
 
 def _log2_fast(ax):

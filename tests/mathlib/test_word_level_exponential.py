@@ -218,3 +218,22 @@ def test_exp2_fixed_twin_gives_k_and_the_kernel_bits():
                 y_ops, k_ops = E._exp2_fixed(t, variant)
         assert np.array_equal(k.raw, k_ops.raw) and k.fmt == k_ops.fmt
         _assert_same(raw, y.bits, y_ops.bits)
+
+
+@pytest.mark.parametrize("name", UNARY + ("pow",))
+def test_twins_keep_shapes(name):
+    """0-d, 2-d and (pow) broadcast arguments: the twins give the operations' shape and bits
+    (numpy returns scalars from 0-d operations; the twins must not depend on arrays there)."""
+    vals = [F32(2.0), F32(0.7), F32(-0.0), F32(np.nan), F32(1e-40),
+            np.array([[3.0, 0.1], [1e30, -2.0]], F32)]
+    pairs = ([(v, F32(1.5)) for v in vals] + [(F32(-2.0), np.array([[3.0, -1.0], [0.5, 2.0]], F32)),
+             (np.array([1.0, 2.0, -1.0], F32), np.array([[np.nan], [np.inf], [2.0]], F32))])
+    args = pairs if name == "pow" else [(v,) for v in vals]
+    for a in args:
+        fa = [ff.Float.from_float(np.asarray(v, F32)) for v in a]
+        for variant in ("exact", "fast"):
+            with ff.engine("fast"):
+                r = getattr(E, name)(*fa, variant)
+                with operations_only():
+                    q = getattr(E, name)(*fa, variant)
+            assert r.shape == q.shape and np.array_equal(r.bits, q.bits), (a, variant)
