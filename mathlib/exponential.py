@@ -723,15 +723,29 @@ def _log2_hilo(ax: ff.Float, ar=_FloatArith):
 _TL_FMT = FX(48, 47)           # tl, |tl| <= ulp(th) < 2^-16 for |th| <= 256
 
 
-def _exp2_hilo(th: ff.Float, tl: ff.Float) -> ff.Float:
+def _exp2_hilo(th, tl, ar=_FloatArith) -> ff.Float:
     """2^(th + tl) for |tl| <= ulp(th): th (clamped to +-200: beyond, the result is inf or 0
     either way) + tl (truncated to 2^-47) in fixed point, then ``_exp2_fixed`` (faithful) and
-    ldexp."""
-    th = _clamp_keep_nan(th, -200.0, 200.0)
-    t = ff.add(th.to_fixed(_T2_FMT, rounding="half_even", overflow="saturate"),
-               tl.to_fixed(_TL_FMT, rounding="half_even", overflow="saturate"), out=_T2_FMT)
+    ldexp.  th, tl in the arithmetic ``ar`` (``_pow``); the result a Float."""
+    th = ar.as_float(_clamp_keep_nan(th, -200.0, 200.0, ar))
+    thf = th.to_fixed(_T2_FMT, rounding="half_even", overflow="saturate")
+    tlf = ar.as_float(tl).to_fixed(_TL_FMT, rounding="half_even", overflow="saturate")
+    if word_level():
+        t = ff.Fixed(_add_low_words(thf.raw, tlf.raw), _T2_FMT, _trusted=True)
+    else:
+        t = ff.add(thf, tlf, out=_T2_FMT)
     p, k = _exp2_fixed(t)
     return ff.ldexp(p, k)
+
+
+def _add_low_words(th: np.ndarray, tl: np.ndarray) -> np.ndarray:
+    """``add(th, tl, out=_T2_FMT)`` on words, th in _T2_FMT, tl in _TL_FMT (more fraction
+    bits): th 2^8 has no bits below tl's 2^-39 step, so the floored sum is th + floor(tl /
+    2^8); wrapped to 48 bits as the op does (the formats allow a sum past 2^47; pow's clamp of
+    th to +-200 keeps it inside)."""
+    t = np.right_shift(tl, _I64(_TL_FMT.exp - _T2_FMT.exp), out=np.empty(np.shape(tl), _I64))
+    t += th
+    return _wrap_words(t, _T2_FMT)
 
 
 def _is_int_odd(y, ar=_FloatArith):
@@ -769,7 +783,7 @@ def _pow(x, y, variant: str, ar):
         th, tl = _two_prod(yc, lh, ar)
         tl = tl + yc * ll
         th, tl = _fast_two_sum(th, tl)
-        mag = ar.of_float(_exp2_hilo(ar.as_float(th), ar.as_float(tl)))
+        mag = ar.of_float(_exp2_hilo(th, tl, ar))
     else:
         mag = ar.of_float(exp2(ar.as_float(yc) * _log2_fast(axs), "fast"))
     if ar is _NativeArith:

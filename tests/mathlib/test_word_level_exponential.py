@@ -154,7 +154,7 @@ TWINS = {"log": ("_log_exact_words", "_log_fast_words", "_log_specials_words"),
          "log2": ("_log_exact_words", "_log_fast_words", "_log_specials_words"),
          "exp2": ("_exp2_reduce_words", "_one_plus_words"),
          "exp": ("_times_log2e_words", "_exp2_reduce_words", "_one_plus_words"),
-         "pow": ("_halving_words", "_exp2_reduce_words", "_one_plus_words")}
+         "pow": ("_halving_words", "_exp2_reduce_words", "_one_plus_words", "_add_low_words")}
 
 
 def _call(name, x, variant="exact"):
@@ -237,3 +237,18 @@ def test_twins_keep_shapes(name):
                 with operations_only():
                     q = getattr(E, name)(*fa, variant)
             assert r.shape == q.shape and np.array_equal(r.bits, q.bits), (a, variant)
+
+
+def test_exp2_hilo_twin_gives_the_operations_bits():
+    """``_exp2_hilo`` (pow's 2^(th + tl)) directly on th, tl over all encodings (random and
+    special, so the fixed conversions saturate and the 48-bit sum wraps) and on pairs of
+    pow's shape (|tl| <= ulp(th)), twin against operations."""
+    rng = np.random.default_rng(SEED + 4)
+    th = np.concatenate([rng.integers(0, 1 << 32, 100_000, dtype=np.uint64).astype(np.uint32),
+                         SPECIALS, _bits(rng.uniform(-200, 200, 50_000).astype(F32))])
+    tl = np.concatenate([rng.integers(0, 1 << 32, 100_000, dtype=np.uint64).astype(np.uint32),
+                         SPECIALS[::-1],
+                         _bits((th[-50_000:].view(F32) * F32(2.0 ** -25)).astype(F32))])
+    a, b = ff.Float(th, ff.FLOAT32), ff.Float(tl, ff.FLOAT32)
+    twin, ops = _both(E._exp2_hilo, a, b)
+    _assert_same(np.stack([th, tl], 1), twin, ops)
