@@ -173,9 +173,9 @@ def _wrap_words(v: np.ndarray, fmt: FX) -> np.ndarray:
 
 def _nan_select_words(b: np.ndarray, m: np.ndarray, y: np.ndarray) -> np.ndarray:
     """``where(is_nan(x), m, y)`` on encodings: NaN lanes are |b| > 0x7f800000 (the same
-    lanes as ``is_nan``'s 2b > 0xff000000)."""
+    lanes as ``is_nan``'s 2b > 0xff000000); y itself where there is none."""
     nan = (b & np.uint32(0x7FFFFFFF)) > np.uint32(_POS_INF_BITS)
-    return np.where(nan, m, y)
+    return np.where(nan, m, y) if nan.any() else y
 
 
 def _c(v) -> ff.Float:
@@ -419,9 +419,12 @@ def _log_specials(x: ff.Float, y: ff.Float) -> ff.Float:
 
 
 def _log_specials_words(b: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """``_log_specials``'s result encodings from x's encodings b and y's (uint32 words): the
-    same three integer tests, each select a masked store (the lane sets are disjoint, so
-    the order of the stores does not matter)."""
+    """``_log_specials``'s result encodings from x's encodings b and y's (uint32 words): y
+    itself unless some x is outside 0 < x < inf (bits - 1 < 0x7f7fffff mod 2^32, where no
+    test holds); else the same three integer tests, each select a masked store (the lane
+    sets are disjoint, so the order of the stores does not matter)."""
+    if ((b - np.uint32(1)) < np.uint32(_POS_INF_BITS - 1)).all():
+        return y
     out = np.array(y, dtype=np.uint32)
     out[(b << np.uint32(1)) == 0] = _NEG_INF_BITS            # 2b mod 2^32 == 0: +-0
     neg = b > np.uint32(0x80000000)

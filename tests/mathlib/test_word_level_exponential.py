@@ -109,11 +109,13 @@ def _assert_same(b, twin, ops):
 @pytest.mark.parametrize("mode", MODES)
 @pytest.mark.parametrize("name", UNARY)
 def test_twins_give_the_operations_bits(name, mode):
-    b = _inputs(name)
-    for variant in ("exact", "fast"):
-        with MODES[mode]():
-            twin, ops = _both(getattr(E, name), ff.Float(b, ff.FLOAT32), variant)
-        _assert_same(b, twin, ops)
+    """All the inputs in one call, and the dense domain values alone (no special lane: the
+    twins' shortcuts for blocks without NaN / special inputs)."""
+    for b in (_inputs(name), _dense(name)):
+        for variant in ("exact", "fast"):
+            with MODES[mode]():
+                twin, ops = _both(getattr(E, name), ff.Float(b, ff.FLOAT32), variant)
+            _assert_same(b, twin, ops)
 
 
 def _pow_pairs():
