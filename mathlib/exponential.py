@@ -742,9 +742,9 @@ def _exp2_hilo(th, tl, ar=_FloatArith) -> ff.Float:
 
 
 def _add_low_words(th: np.ndarray, tl: np.ndarray) -> np.ndarray:
-    """``add(th, tl, out=_T2_FMT)`` on words, th in _T2_FMT, tl in _TL_FMT (more fraction
-    bits): th 2^8 has no bits below tl's 2^-39 step, so the floored sum is th + floor(tl /
-    2^8); wrapped to 48 bits as the op does (the formats allow a sum past 2^47; pow's clamp of
+    """``add(th, tl, out=_T2_FMT)`` on words, th in _T2_FMT (2^-39), tl in _TL_FMT (2^-47):
+    th has no bits below 2^-39, so the sum floored to 2^-39 is th + floor(tl / 2^8);
+    wrapped to 48 bits as the op does (the formats allow a sum past 2^47; pow's clamp of
     th to +-200 keeps it inside)."""
     t = np.right_shift(tl, _I64(_TL_FMT.exp - _T2_FMT.exp), out=np.empty(np.shape(tl), _I64))
     t += th

@@ -1,7 +1,9 @@
 """The word-level twins of mathlib/exponential.py give the bits of its PE operations.
 
-Each twin (``_log_exact_words``, ``_log_specials_words``, ``_exp2_reduce_words``,
-``_one_plus_words``, ``_times_log2e_words``, ...) runs only where ``word_level()`` allows;
+Each twin (``_log_exact_words``, ``_log_fast_words``, ``_log_specials_words``,
+``_exp2_reduce_words``, ``_one_plus_words``, ``_times_log2e_words``, ``_halving_words``,
+``_add_low_words``, pow's binary32 steps on numpy float32 ``_NativeArith``) runs only where
+``word_level()`` allows (``_NativeArith`` also needs nearest-even without flush-to-zero);
 the reference is the same public call inside ``operations_only()`` (the fixedfloat
 operations, whose own bits are checked against independent references in
 test_exponential.py).  Inputs: the boundaries of every piece with their 1-ulp neighbours,
@@ -29,8 +31,8 @@ def _bits(values) -> np.ndarray:
 
 
 def _around(values, ulps: int = 1) -> np.ndarray:
-    """Each binary32 value and its neighbours up to ``ulps`` encodings away (finite, both
-    signs of the encoding direction)."""
+    """The encodings of the binary32 values and of their neighbours up to ``ulps`` encodings
+    either side."""
     b = _bits(values).astype(np.int64)
     out = np.concatenate([b + d for d in range(-ulps, ulps + 1)])
     return out[(out >= 0) & (out < 1 << 32)].astype(np.uint32)
@@ -49,7 +51,8 @@ def _log_boundaries() -> np.ndarray:
     split = E._LOG_LO_BITS & 0x7FFFFF
     fracs = np.array([split - 1, split, split + 1, 0, 1, 0x7FFFFF], dtype=np.uint32)
     normal = (np.arange(1, 255, dtype=np.uint32)[:, None] << np.uint32(23)) | fracs
-    sub = [((0x800000 | int(f)) >> j) + d for f in fracs[:3] for j in range(1, 24) for d in (-1, 0, 1)]
+    sub = [((0x800000 | int(f)) >> j) + d
+           for f in fracs[:3] for j in range(1, 24) for d in (-1, 0, 1)]
     sub = np.array([s for s in sub if 0 < s < 0x800000], dtype=np.uint32)
     pos = np.concatenate([normal.ravel(), sub, _around([1.0, 0.5, 2.0], 2)])
     return np.concatenate([pos, pos | np.uint32(0x80000000)])
@@ -166,8 +169,7 @@ def _call(name, x, variant="exact"):
 @pytest.mark.parametrize("name", UNARY + ("pow",))
 def test_the_twins_run_on_the_fast_engine(name, monkeypatch):
     """The comparisons above are not vacuous: each twin is called on the fast engine by one
-    variant or the other (and
-    pow's binary32 steps run on numpy arrays, ``_NativeArith``)."""
+    variant or the other (and pow's binary32 steps run on numpy arrays, ``_NativeArith``)."""
     calls = []
     for tw in TWINS[name]:
         real = getattr(E, tw)
@@ -228,8 +230,9 @@ def test_twins_keep_shapes(name):
     (numpy returns scalars from 0-d operations; the twins must not depend on arrays there)."""
     vals = [F32(2.0), F32(0.7), F32(-0.0), F32(np.nan), F32(1e-40),
             np.array([[3.0, 0.1], [1e30, -2.0]], F32)]
-    pairs = ([(v, F32(1.5)) for v in vals] + [(F32(-2.0), np.array([[3.0, -1.0], [0.5, 2.0]], F32)),
-             (np.array([1.0, 2.0, -1.0], F32), np.array([[np.nan], [np.inf], [2.0]], F32))])
+    pairs = [(v, F32(1.5)) for v in vals] + [
+        (F32(-2.0), np.array([[3.0, -1.0], [0.5, 2.0]], F32)),
+        (np.array([1.0, 2.0, -1.0], F32), np.array([[np.nan], [np.inf], [2.0]], F32))]
     args = pairs if name == "pow" else [(v,) for v in vals]
     for a in args:
         fa = [ff.Float.from_float(np.asarray(v, F32)) for v in a]
@@ -243,8 +246,8 @@ def test_twins_keep_shapes(name):
 
 def test_exp2_hilo_twin_gives_the_operations_bits():
     """``_exp2_hilo`` (pow's 2^(th + tl)) directly on th, tl over all encodings (random and
-    special, so the fixed conversions saturate and the 48-bit sum wraps) and on pairs of
-    pow's shape (|tl| <= ulp(th)), twin against operations."""
+    special: tl's fixed conversion saturates; th is clamped first) and on pairs of pow's
+    shape (|tl| <= ulp(th)), twin against operations."""
     rng = np.random.default_rng(SEED + 4)
     th = np.concatenate([rng.integers(0, 1 << 32, 100_000, dtype=np.uint64).astype(np.uint32),
                          SPECIALS, _bits(rng.uniform(-200, 200, 50_000).astype(F32))])
