@@ -57,7 +57,7 @@ the specials' selects run on numpy int64 / uint32 words, and pow's binary32 step
 float32 operations (``_NativeArith``, which the fast engine's binary32 nearest-even ops are),
 with the same bits (tests/mathlib/test_word_level_exponential.py); elsewhere (microcode, a
 cycle count, ``operations_only()``) the PE operations run unchanged.  Each twin sits beside
-the operations it mirrors, which makes this module ~820 lines.
+the operations it mirrors, which makes this module ~850 lines.
 
 ``DOMAINS`` states each function's valid domain (where the precision targets hold; outside
 it results are the overflow/underflow/special values above).  ``FUNCTIONS`` maps each name to
