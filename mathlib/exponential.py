@@ -393,8 +393,8 @@ def _log_reduce(x: ff.Float):
     m, e = ff.frexp(x)
     if word_level():
         small, ee = _halving_words(m.bits, e)
-        ub = m.bits + (small.astype(np.uint32) << np.uint32(ff.FLOAT32.man_bits))  # no wrap:
-        # small lanes have bits < 0x3f3504f3
+        # exponent field + small: no wrap (small lanes have bits < 0x3f3504f3)
+        ub = m.bits + (small.astype(np.uint32) << np.uint32(ff.FLOAT32.man_bits))
         eb = (ee + _I64(_MAGIC_BITS)).astype(np.uint32)              # mod 2^32, as _int_float
         return ff.Float(ub, ff.FLOAT32), ff.Float(eb, ff.FLOAT32) - _c(_MAGIC)
     small = bits_as_fixed(m) < _LOG_LO_BITS
