@@ -50,6 +50,15 @@ Special values are C's libm's: exp/exp2 overflow -> +inf, underflow -> subnormal
 exp(-inf) = +0, exp(+inf) = +inf; log(+-0) = -inf, log(x < 0) = NaN (the default NaN),
 log(+inf) = +inf; NaN in -> quiet NaN out.
 
+Word-level twins (issue 15, ``mathlib.word_level``): where ``word_level()`` holds, the
+integer steps of log/log2 (``_log_exact_words``, ``_log_fast_words``), exp2/exp
+(``_exp2_reduce_words``, ``_one_plus_words``, ``_times_log2e_words``), ``_log_reduce`` and
+the specials' selects run on numpy int64 / uint32 words, and pow's binary32 steps as numpy
+float32 operations (``_NativeArith``, which the fast engine's binary32 nearest-even ops are),
+with the same bits (tests/mathlib/test_word_level_exponential.py); elsewhere (microcode, a
+cycle count, ``operations_only()``) the PE operations run unchanged.  Each twin sits beside
+the operations it mirrors, which makes this module ~850 lines.
+
 ``DOMAINS`` states each function's valid domain (where the precision targets hold; outside
 it results are the overflow/underflow/special values above).  ``FUNCTIONS`` maps each name to
 its callable (``pow`` takes ``(x, y)``).
@@ -57,15 +66,22 @@ its callable (``pow`` takes ``(x, y)``).
 from __future__ import annotations
 
 import functools
+import threading
 from fractions import Fraction
 
 import numpy as np
 
 import fixedfloat as ff
 
+from fixedfloat.float_fast import path_for
+from fixedfloat.floating import ftz_enabled
+from fixedfloat.rounding import current_rounding
+
+from . import kernel_forms
 from .bits import bits_as_fixed, is_nan as _is_nan
 from .fixed_kernels import fixed_coefficients, horner_fixed
 from .polynomial import as_float32, check_variant, const, evaluate, horner, kernel
+from .word_level import word_level
 
 __all__ = ["exp", "exp2", "log", "log2", "pow", "sqrt"]
 
@@ -110,6 +126,7 @@ _LOG2E_RAW = round(_LOG2E * 2 ** 39)    # exact rational, rounded half-even
 
 _LOG_LO_BITS = 0x3F3504F3      # RN32(sqrt 2) / 2: frexp mantissas below it are doubled
 _DEFAULT_NAN = 0xFFC00000      # x86's default NaN (fixedfloat's invalid-operation result)
+_NEG_INF_BITS, _POS_INF_BITS = 0xFF800000, 0x7F800000
 _TWO_SPLIT = 4097.0            # Dekker's split constant 2^12 + 1 for a 24-bit significand
 
 #: Stated valid domains (binary32 values): where the precision targets hold.
@@ -121,6 +138,44 @@ DOMAINS = {
     "pow": (float(np.float32(1.4e-45)), float(np.finfo(F32).max)),   # x > 0; y with |y log2 x| <= 150
     "sqrt": (0.0, float(np.finfo(F32).max)),
 }
+
+
+# -- word-level twins' shared pieces (mathlib.word_level) ---------------------------------
+_I64, _U64 = np.int64, np.uint64
+
+
+_WORK = threading.local()
+
+
+def _work(slot: int, shape) -> np.ndarray:
+    """A reusable int64 work array of ``shape`` (uninitialised; per thread, by ``slot``) for
+    a twin's temporaries that never leave it.  Why: a fresh 2^16-lane int64 array costs its
+    page faults on every call (the allocator returns the freed heap top to the system), as
+    much as 10-15 in-place passes on this machine, more under load."""
+    bufs = getattr(_WORK, "bufs", None)
+    if bufs is None:
+        bufs = _WORK.bufs = {}
+    n = int(np.prod(shape, dtype=np.int64))
+    a = bufs.get(slot)
+    if a is None or a.size < n:
+        a = bufs[slot] = np.empty(n, _I64)
+    return a[:n].reshape(shape)
+
+
+def _wrap_words(v: np.ndarray, fmt: FX) -> np.ndarray:
+    """v (int64, in place) reduced modulo 2^size into the signed format ``fmt``: the low
+    ``size`` bits moved to the top and sign-extended back (what every op's wrap does)."""
+    sh = _I64(64 - fmt.size)
+    v <<= sh
+    v >>= sh
+    return v
+
+
+def _nan_select_words(b: np.ndarray, m: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``where(is_nan(x), m, y)`` on encodings: NaN lanes are |b| > 0x7f800000 (the same
+    lanes as ``is_nan``'s 2b > 0xff000000); y itself where there is none."""
+    nan = (b & np.uint32(0x7FFFFFFF)) > np.uint32(_POS_INF_BITS)
+    return np.where(nan, m, y) if nan.any() else y
 
 
 def _c(v) -> ff.Float:
@@ -136,18 +191,59 @@ def _nearest(fn):
     return wrapped
 
 
-def _clamp_keep_nan(x: ff.Float, lo: float, hi: float) -> ff.Float:
+class _FloatArith:
+    """What pow's binary32 program is made of on ``Float``: the PE's operations."""
+    const = staticmethod(_c)
+    horner = staticmethod(horner)
+    where = staticmethod(ff.where)
+    flag_and = staticmethod(ff.flag_and)
+    flag_or = staticmethod(ff.flag_or)
+    flag_not = staticmethod(ff.flag_not)
+    floor = staticmethod(ff.floor)
+    bits_const = staticmethod(lambda b: const(b, bits=True))
+    as_float = staticmethod(lambda v: v)          # a Float for the steps that stay ff ops
+    of_float = staticmethod(lambda v: v)
+
+
+class _NativeArith:
+    """The same program on numpy float32 arrays.  Where ``_native_binary32()`` holds the
+    fast engine's binary32 + - * / and compares ARE these numpy operations
+    (``float_fast.path_for`` "native32"), its floor np.floor, its abs / neg the sign-bit
+    and / xor that np.abs / np.negative are, its where a select: every step gives the same
+    bits, without the per-op dispatch."""
+    const = staticmethod(F32)
+    horner = staticmethod(kernel_forms.horner)
+    where = staticmethod(np.where)
+    flag_and = staticmethod(lambda *a: functools.reduce(np.logical_and, a))
+    flag_or = staticmethod(lambda *a: functools.reduce(np.logical_or, a))
+    flag_not = staticmethod(np.logical_not)
+    floor = staticmethod(np.floor)
+    bits_const = staticmethod(lambda b: np.uint32(b).view(F32))
+    as_float = staticmethod(lambda v: ff.Float(np.asarray(v, F32).view(np.uint32), ff.FLOAT32))
+    of_float = staticmethod(lambda v: v.bits.view(F32))
+
+
+def _native_binary32() -> bool:
+    """True where a twin may run binary32 + - * / as numpy float32 ops (``word_level()``,
+    the current mode round-to-nearest-even, no flush-to-zero: the fast engine's native
+    path for every one of them)."""
+    mode, ftz = current_rounding(), ftz_enabled()
+    return word_level() and all(path_for(op, ff.FLOAT32, mode, ftz) == "native32"
+                                for op in ("add", "sub", "mul", "div"))
+
+
+def _clamp_keep_nan(x, lo: float, hi: float, ar=_FloatArith):
     """x clamped to [lo, hi] by compare and select (a NaN stays NaN, unlike fmin/fmax)."""
-    x = ff.where(x > hi, _c(hi), x)
-    return ff.where(x < lo, _c(lo), x)
+    x = ar.where(x > hi, ar.const(hi), x)
+    return ar.where(x < lo, ar.const(lo), x)
 
 
 # -- exp2 / exp ------------------------------------------------------------------------------
 _MAGIC = 1.5 * 2.0 ** 23          # RN(x + MAGIC) - MAGIC = round-half-even(x) for |x| <= 2^22
-_MAGIC_BITS = 0x4B400000          # its encoding: RN(x + MAGIC) has the bits MAGIC_BITS + k
+_MAGIC_BITS = 0x4B400000          # its encoding: RN(x + MAGIC) has the bits MAGIC_BITS + ar
 
 
-#: exact exp2/exp: t (= x, or x log2 e) in fixed point, u = t - k exact, the exp2 kernel
+#: exact exp2/exp: t (= x, or x log2 e) in fixed point, u = t - ar exact, the exp2 kernel
 #: evaluated in fixed point (``_exp2_fixed``)
 _T2_FMT = FX(48, 39)           # x for exp2, saturated to |x| < 256 (NaN -> 0)
 _UK_FMT = FX(32, 31)           # u truncated to 31 fraction bits: the kernel's argument
@@ -175,12 +271,50 @@ def _exp2_fixed(t: ff.Fixed, variant: str = "exact"):
     if entry["form"] != form or float.fromhex(entry["shift"]) != 0:
         raise ValueError(f"exp2/{variant} kernel has form {entry['form']!r}; the fixed-point "
                          f"evaluation needs {form!r} without shift")
+    if word_level():
+        k, u = _exp2_reduce_words(t)
+        p = horner_fixed(fixed_coefficients("exp2", variant, _PK_FMT), u, _PK_FMT)
+        if variant == "exact":
+            p = ff.Fixed(_one_plus_words(u.raw, p.raw), _PK_FMT, _trusted=True)
+        return ff.from_fixed(p), k
     k = ff.cast(t, _K_FMT, rounding="half_even")
     u = ff.cast(ff.sub(t, k, out=_U_FMT), _UK_FMT)
     p = horner_fixed(fixed_coefficients("exp2", variant, _PK_FMT), u, _PK_FMT)
     if variant == "exact":
         p = ff.add(_ONE_PK, ff.mul(u, p, out=_PK_FMT), out=_PK_FMT)
     return ff.from_fixed(p), k
+
+
+def _exp2_reduce_words(t: ff.Fixed):
+    """``_exp2_fixed``'s (k, u) on int64 words, t in a format with ``_U_FMT``'s fraction bits:
+    k = round-half-even(t) = floor((t + 1/2 - 2^-39 + (floor(t) & 1) 2^-39)) (with t =
+    q + r, r < 1 in units of 2^-39: r > 1/2 carries, r = 1/2 carries exactly when q is odd,
+    r < 1/2 does not, and no sum reaches q + 2); u = t - k (exact, |u| <= 1/2 whatever t's
+    value: no wrap into ``_U_FMT``), then floored to ``_UK_FMT``.  k: |t| < 256 for
+    fixed<48,39>, so k fits ``_K_FMT`` (no wrap).  In place on the two outputs."""
+    if t.fmt.exp != _U_FMT.exp or t.fmt.size - t.fmt.exp > _K_FMT.size:
+        raise ValueError(f"_exp2_reduce_words: t must have {_U_FMT.exp} fraction bits and at "
+                         f"most {_K_FMT.size - 1} integer bits, got {t.fmt}")
+    sh = _I64(_U_FMT.exp)
+    k = np.right_shift(t.raw, sh, out=np.empty(np.shape(t.raw), _I64))
+    k &= _I64(1)
+    k += t.raw
+    k += _I64((1 << (_U_FMT.exp - 1)) - 1)
+    k >>= sh
+    u = np.left_shift(k, sh, out=np.empty_like(k))
+    np.subtract(t.raw, u, out=u)
+    u >>= _I64(_U_FMT.exp - _UK_FMT.exp)
+    return ff.Fixed(k, _K_FMT, _trusted=True), ff.Fixed(u, _UK_FMT, _trusted=True)
+
+
+def _one_plus_words(u: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """1 + u P in ``_PK_FMT`` from the raw words of u (``_UK_FMT``) and P (``_PK_FMT``): the
+    product floored (|u P| < 2^61 in int64; |floor| <= 2^30 fits 32 bits) and the sum
+    wrapped to 32 bits, as ``add(_ONE_PK, mul(u, p, out=_PK_FMT), out=_PK_FMT)``."""
+    y = np.multiply(u, p, out=np.empty(np.shape(u), _I64))
+    y >>= _I64(_UK_FMT.exp)
+    y += _I64(_ONE_PK.raw)
+    return _wrap_words(y, _PK_FMT)
 
 
 @_nearest
@@ -194,9 +328,10 @@ def exp2(x, variant: str = "exact") -> ff.Float:
     result stays faithful)."""
     check_variant(variant)
     x = as_float32(x)
-    nan = _is_nan(x)
     y, k = _exp2_fixed(x.to_fixed(_T2_FMT, rounding="half_even", overflow="saturate"), variant)
-    return ff.ldexp(ff.where(nan, x, y), k)              # ldexp quiets a NaN (k = 0 there)
+    if word_level():
+        return ff.ldexp(ff.Float(_nan_select_words(x.bits, x.bits, y.bits), ff.FLOAT32), k)
+    return ff.ldexp(ff.where(_is_nan(x), x, y), k)              # ldexp quiets a NaN (k = 0 there)
 
 
 _U_FMT = FX(40, 39)              # |u| <= 1/2: u = t - k fits 1 sign + 39 fraction bits
@@ -214,11 +349,27 @@ def exp(x, variant: str = "exact") -> ff.Float:
     variant's kernel in fixed point; exact: faithful, as exp2's) and ldexp."""
     check_variant(variant)
     x = as_float32(x)
-    nan = _is_nan(x)
     xf = x.to_fixed(_X_FMT, rounding="half_even", overflow="saturate")     # NaN -> 0
+    if word_level():
+        p, k = _exp2_fixed(ff.Fixed(_times_log2e_words(xf.raw), _T_FMT, _trusted=True), variant)
+        return ff.ldexp(ff.Float(_nan_select_words(x.bits, x.bits, p.bits), ff.FLOAT32), k)
     t = ff.mul(xf, ff.Fixed.from_raw(np.array(_LOG2E_RAW), _LOG2E_FMT), out=_T_FMT)
     p, k = _exp2_fixed(t, variant)
-    return ff.ldexp(ff.where(nan, x, p), k)          # ldexp quiets a NaN lane (k = 0 there)
+    return ff.ldexp(ff.where(_is_nan(x), x, p), k)          # ldexp quiets a NaN lane (k = 0 there)
+
+
+def _times_log2e_words(xf: np.ndarray) -> np.ndarray:
+    """``mul(xf, log2e, out=_T_FMT)`` on int64 words: floor(xf L / 2^s), s = 32 + 39 - 39,
+    with L = Lh 2^20 + Ll: floor((xf Lh 2^20 + xf Ll) / 2^s) = floor((xf Lh + floor(xf Ll /
+    2^20)) / 2^(s - 20)) (|xf| <= 2^39 from _X_FMT, so both products and their sum are below
+    2^60); |t| <= 128 log2 e < 2^8, inside _T_FMT: no wrap."""
+    s = _X_FMT.exp + _LOG2E_FMT.exp - _T_FMT.exp
+    lo = np.multiply(xf, _I64(_LOG2E_RAW & 0xFFFFF), out=_work(4, np.shape(xf)))
+    lo >>= _I64(20)
+    t = np.multiply(xf, _I64(_LOG2E_RAW >> 20), out=np.empty(np.shape(xf), _I64))
+    t += lo
+    t >>= _I64(s - 20)
+    return t
 
 
 # -- log2 / log ------------------------------------------------------------------------------
@@ -240,6 +391,12 @@ def _log_reduce(x: ff.Float):
     m >= 0 and NaN m; for x < 0 u differs from a float compare's, but those lanes are
     replaced by the special values); e converts to binary32 by ``_int_float``."""
     m, e = ff.frexp(x)
+    if word_level():
+        small, ee = _halving_words(m.bits, e)
+        # exponent field + small: no wrap (small lanes have bits < 0x3f3504f3)
+        ub = m.bits + (small.astype(np.uint32) << np.uint32(ff.FLOAT32.man_bits))
+        eb = (ee + _I64(_MAGIC_BITS)).astype(np.uint32)              # mod 2^32, as _int_float
+        return ff.Float(ub, ff.FLOAT32), ff.Float(eb, ff.FLOAT32) - _c(_MAGIC)
     small = bits_as_fixed(m) < _LOG_LO_BITS
     n = ff.where(small, ff.Fixed.from_raw(np.array(1), FX(2, 0)),
                  ff.Fixed.from_raw(np.array(0), FX(2, 0)))
@@ -253,10 +410,28 @@ def _log_specials(x: ff.Float, y: ff.Float) -> ff.Float:
     integer compares of the encoding b (cheaper than float compares, the same lanes):
     +-0 is 2b == 0 (mod 2^32), x < 0 is 0x80000000 < b <= 0xff800000 (-inf included,
     negative NaNs excluded), +inf is b == 0x7f800000."""
+    if word_level():
+        return ff.Float(_log_specials_words(x.bits, y.bits), ff.FLOAT32)
     b = bits_as_fixed(x)
     y = ff.where(ff.shift(b, 1, left=True) == 0, _c(-np.inf), y)
     y = ff.where(ff.flag_and(b > 0x80000000, b <= 0xFF800000), const(_DEFAULT_NAN, bits=True), y)
     return ff.where(b == 0x7F800000, _c(np.inf), y)
+
+
+def _log_specials_words(b: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``_log_specials``'s result encodings from x's encodings b and y's (uint32 words): y
+    itself unless some x is outside 0 < x < inf (bits - 1 < 0x7f7fffff mod 2^32, where no
+    test holds); else the same three integer tests, each select a masked store (the lane
+    sets are disjoint, so the order of the stores does not matter)."""
+    if ((b - np.uint32(1)) < np.uint32(_POS_INF_BITS - 1)).all():
+        return y
+    out = np.array(y, dtype=np.uint32)
+    out[(b << np.uint32(1)) == 0] = _NEG_INF_BITS            # 2b mod 2^32 == 0: +-0
+    neg = b > np.uint32(0x80000000)
+    neg &= b <= np.uint32(_NEG_INF_BITS)
+    out[neg] = _DEFAULT_NAN
+    out[b == np.uint32(_POS_INF_BITS)] = _POS_INF_BITS
+    return out
 
 
 # -- log2 / log in fixed point ------------------------------------------------------------
@@ -267,6 +442,9 @@ _M_OFFSET = 0x3E800000         # bits(m) - this = m 2^24 for m in [1/2, 1)
 #: bits + sign), ln 2's format (unsigned, rounded half-even)
 _LOG_FMTS = {"fast": (FX(24, 21), FX(48, 39), FX(24, 24, False)),
              "exact": (FX(32, 30), FX(64, 55), FX(64, 64, False))}
+_LN_TAIL_FMT = FX(64, 62)      # exact ln: X^2 P
+_LOG2_HEAD_FMT = FX(27, 25)    # exact log2: 1.5 X
+_LOG2_TAIL_FMT = FX(60, 56)    # exact log2: X P
 _LOG_FORMS = {("ln", "exact"): "x_x2p", ("log2", "exact"): "x15_xp",
               ("ln", "fast"): "xp", ("log2", "fast"): "xp"}
 
@@ -314,6 +492,10 @@ def _log_fixed(x: ff.Float, kname: str, variant: str) -> ff.Float:
     pfmt, yfmt, ln2fmt = _LOG_FMTS[variant]
     coef = _fixed_coefficients(kname, variant)
     m, e = ff.frexp(x)
+    if word_level():
+        words = _log_exact_words if variant == "exact" else _log_fast_words
+        y = ff.Fixed(words(m.bits, e, kname), yfmt, _trusted=True)
+        return ff.Float(_nan_select_words(x.bits, m.bits, ff.from_fixed(y).bits), ff.FLOAT32)
     mb = bits_as_fixed(m)
     small = mb < _LOG_LO_BITS
     big_m = ff.sub(mb, ff.Fixed.from_raw(np.array(_M_OFFSET), _U32), out=_XI_FMT)
@@ -330,16 +512,129 @@ def _log_fixed(x: ff.Float, kname: str, variant: str) -> ff.Float:
         y = ff.mul(xf, p, out=yfmt)
     elif kname == "ln":
         x2 = ff.mul(xf, xf)                                         # exact, fixed<52,48>
-        y = ff.add(xf, ff.mul(x2, p, out=FX(64, 62)), out=yfmt)
+        y = ff.add(xf, ff.mul(x2, p, out=_LN_TAIL_FMT), out=yfmt)
     else:
         half = ff.Fixed.from_raw(xi.raw, FX(26, 25))                # X/2: the same bytes
-        y = ff.add(ff.add(xf, half, out=FX(27, 25)), ff.mul(xf, p, out=FX(60, 56)), out=yfmt)
+        y = ff.add(ff.add(xf, half, out=_LOG2_HEAD_FMT), ff.mul(xf, p, out=_LOG2_TAIL_FMT),
+                   out=yfmt)
     if kname == "ln":
         ln2 = ff.Fixed.from_raw(np.array(round(_LN2 * 2 ** ln2fmt.exp)), ln2fmt)
         y = ff.add(y, ff.mul(ee, ln2, out=yfmt), out=yfmt)
     else:
         y = ff.add(y, ee, out=yfmt)
     return ff.where(_is_nan(x), m, ff.from_fixed(y))
+
+
+def _horner_step_words(p: np.ndarray, X: np.ndarray, c: int, sh: int, fmt: FX) -> None:
+    """p = wrap(floor(p X / 2^sh) + c) into the signed ``fmt``, in place: one Horner step
+    ``add(mul(p, X, out=fmt), c, out=fmt)`` (the mul's and the add's wraps are one).  With
+    w = p X + c 2^sh (exact in int64: the caller bounds |p X| < 2^62), floor(w / 2^sh) is
+    the sum, and its low ``size`` bits, sign-extended, are w's bits sh .. sh + size - 1:
+    w << (64 - size - sh) >> (64 - size)."""
+    p *= X
+    p += _I64(c << sh)
+    p <<= _I64(64 - fmt.size - sh)
+    p >>= _I64(64 - fmt.size)
+
+
+def _halving_words(mb: np.ndarray, e: ff.Fixed):
+    """(small, ee) of ``_log_reduce``: small = mb < RN32(sqrt 2)/2's encoding (m's
+    encodings mb compared as integers), ee = wrap16(e - small) in frexp's exponent format."""
+    small = mb < _LOG_LO_BITS
+    ee = np.subtract(e.raw, small, out=_work(1, small.shape), dtype=_I64)
+    return small, _wrap_words(ee, e.fmt)
+
+
+def _log_reduce_words(mb: np.ndarray, e: ff.Fixed):
+    """(X, ee, small): ``_log_fixed``'s reduction on int64 words from m's encodings mb and
+    frexp's exponents e: X = wrap26((mb - 0x3e800000) 2^small - 2^24) (the ops' three 26-bit
+    wraps -- sub, << 1, sub -- are one, as reduction mod 2^26 commutes with + - and
+    doubling), ee = wrap16(e - small), small = mb < RN32(sqrt 2)/2's encoding."""
+    X = _work(0, np.shape(mb))
+    np.copyto(X, mb)
+    small, ee = _halving_words(X, e)
+    X -= _M_OFFSET
+    np.left_shift(X, small, out=X)
+    X -= _I64(1 << _XL_FMT.exp)
+    _wrap_words(X, _XI_FMT)
+    return X, ee, small
+
+
+def _log_horner_words(mb: np.ndarray, e: ff.Fixed, kname: str, variant: str):
+    """(X, ee, P(X)) of ``_log_fixed`` on words: the reduction and the Horner loop."""
+    pfmt = _LOG_FMTS[variant][0]
+    coef = [int(c.raw) for c in _fixed_coefficients(kname, variant)]
+    X, ee, _ = _log_reduce_words(mb, e)
+    p = _work(2, X.shape)
+    p.fill(coef[-1])
+    for c in coef[-2::-1]:
+        _horner_step_words(p, X, c, _XL_FMT.exp, pfmt)
+    return X, ee, p
+
+
+def _log_fast_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
+    """``_log_fixed``'s fast-variant sum y (raw fixed<48,39>, int64) on words: Horner in
+    fixed<24,21> (``_horner_step_words``, |p X| <= 2^48); X P floored from 2^-45 to 2^-39
+    (|.| <= 2^42: no wrap); + ee L 2^15 (ln, ln 2 = L 2^-24) or ee 2^39 (log2), exact in
+    int64 (< 2^54), and the sum's one 48-bit wrap (the mul's wrap of the term and the add's
+    are one)."""
+    pfmt, yfmt, ln2fmt = _LOG_FMTS["fast"]
+    X, ee, p = _log_horner_words(mb, e, kname, "fast")
+    y = np.multiply(p, X, out=np.empty_like(X))
+    y >>= _I64(_XL_FMT.exp + pfmt.exp - yfmt.exp)
+    if kname == "ln":
+        ee *= _I64(round(_LN2 * 2 ** ln2fmt.exp))
+        ee <<= _I64(yfmt.exp - ln2fmt.exp)
+    else:
+        ee <<= _I64(yfmt.exp)
+    y += ee
+    return _wrap_words(y, yfmt)
+
+
+def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
+    """``_log_fixed``'s exact-variant sum y (raw fixed<64,55>, int64) on words, the same
+    floors and wraps as its ops (``_log_reduce_words`` for X and ee).
+
+    Horner: ``_horner_step_words`` (|p| <= 2^31, |X| <= 2^25: |p X| <= 2^56).  ln: x2 = X^2 exact
+    (<= 2^50); floor(x2 p / 2^16) mod 2^64 as h p + floor(l p / 2^16) with x2 = h 2^16 + l
+    (h p wraps mod 2^64 like the op); y = X 2^31 + floor(t / 2^7) (X 2^38 has no bits below
+    2^7: the floor of the sum is this, |y| < 2^57); + floor(ee L / 2^9) mod 2^64 with
+    ln 2 = L 2^-64 split at 2^32 the same way.  log2: wrap27(3X) at 2^-25 (the 1.5 X sum),
+    X p 2^2 at 2^-56 (no wrap: |X p| <= 2^56), their sum floored to 2^-55 = wrap27(3X) 2^30
+    + X p 2 exactly; + ee 2^55 mod 2^64.  Temporaries in ``_work`` arrays, in place; y
+    is the one fresh array."""
+    pfmt, yfmt, ln2fmt = _LOG_FMTS["exact"]
+    X, ee, p = _log_horner_words(mb, e, kname, "exact")
+    if kname == "ln":
+        t = np.multiply(X, X, out=_work(3, X.shape))    # x2, fixed<52,48>, exact
+        t_sh = _I64(2 * _XL_FMT.exp + pfmt.exp - _LN_TAIL_FMT.exp)   # to fixed<64,62>
+        lo = np.bitwise_and(t, _I64((1 << int(t_sh)) - 1), out=_work(4, X.shape))
+        t >>= t_sh
+        t *= p                                     # h p, wraps mod 2^64 like the op
+        lo *= p
+        lo >>= t_sh
+        t += lo                                    # x2 p, fixed<64,62>
+        t >>= _I64(_LN_TAIL_FMT.exp - yfmt.exp)
+        y = np.left_shift(X, _I64(yfmt.exp - _XL_FMT.exp), out=np.empty_like(X))
+        y += t
+        L = round(_LN2 * 2 ** ln2fmt.exp)
+        l_sh = ln2fmt.exp - yfmt.exp               # ee L (2^-64) -> 2^-55
+        np.multiply(ee, _I64(L & 0xFFFFFFFF), out=lo)   # |.| < 2^47
+        lo >>= _I64(l_sh)
+        y += lo
+        hi = t.view(_U64)
+        np.multiply(ee.view(_U64), _U64((L >> 32) << (32 - l_sh)), out=hi)
+        y.view(_U64)[...] += hi                    # mod 2^64
+    else:
+        y = np.multiply(p, X, out=np.empty_like(X))
+        y <<= _I64(yfmt.exp - _XL_FMT.exp - pfmt.exp)  # X p 2^2 (2^-56) floored to 2^-55
+        X *= _I64(3)                               # 1.5 X at 2^-25 = 3X, fixed<27,25>
+        _wrap_words(X, _LOG2_HEAD_FMT)
+        X <<= _I64(yfmt.exp - _LOG2_HEAD_FMT.exp)
+        y += X
+        ee.view(_U64)[...] <<= _U64(yfmt.exp)
+        y.view(_U64)[...] += ee.view(_U64)
+    return y
 
 
 #: pow's fast log2 keeps the binary32 kernel with flush-to-zero multiplies (evaluate(...,
@@ -380,46 +675,49 @@ def _fast_two_sum(a, b):
     return s, b - (s - a)
 
 
-def _split(a):
+def _split(a, ar=_FloatArith):
     """(hi, lo), hi with 12 significant bits, hi + lo = a exactly (|a| < 2^115)."""
-    c = a * _c(_TWO_SPLIT)
+    c = a * ar.const(_TWO_SPLIT)
     hi = c - (c - a)
     return hi, a - hi
 
 
-def _two_prod(a, b):
+def _two_prod(a, b, ar=_FloatArith):
     """(p, err) with p = RN(a b) and p + err = a b exactly (no underflow, no overflow)."""
     p = a * b
-    ah, al = _split(a)
-    bh, bl = _split(b)
+    ah, al = _split(a, ar)
+    bh, bl = _split(b, ar)
     err = (((ah * bh - p) + ah * bl) + al * bh) + al * bl
     return p, err
 
 
-def _log2_hilo(ax: ff.Float):
+def _log2_hilo(ax: ff.Float, ar=_FloatArith):
     """log2(ax) as (hi, lo) to about 2^-32 relative (2^-32.7 measured on [1/2, 2]), for
-    finite ax > 0."""
+    finite ax > 0.  ``ar``: the arithmetic (``_NativeArith``: u, e and the result as float32
+    arrays)."""
     u, e = _log_reduce(ax)
-    one = _c(1.0)
+    if ar is _NativeArith:
+        u, e = u.bits.view(F32), e.bits.view(F32)
+    one = ar.const(1.0)
     f = u - one                                   # exact (Sterbenz)
     g = u + one
     g_lo = u - (g - one)                          # both steps exact: g + g_lo = u + 1
     s = f / g
-    p, pe = _two_prod(s, g)
+    p, pe = _two_prod(s, g, ar)
     s_lo = (((f - p) - pe) - s * g_lo) / g        # s + s_lo = f / (u + 1) to ~2^-45
     # log2(u) = K s + K s^3 (1/3 + s^2/5 + ...): the main term and s^3 K/3 exactly as
     # pairs, only the remainder (< 2% of the tail, < 2^-12 of the total) rounded
-    z, zl = _two_prod(s, s)
-    s3, s3l = _two_prod(s, z)
+    z, zl = _two_prod(s, s, ar)
+    s3, s3l = _two_prod(s, z, ar)
     s3l = s3l + s * zl                            # s^3 = s3 + s3l
-    q = _c(_K3_LO) + z * horner(tuple(_c(c) for c in _K_SERIES[1:]), z)
-    th, tl = _two_prod(s3, _c(_K_SERIES[0]))      # s3 * RN32(K/3)
-    tl = tl + (s3 * q + s3l * _c(_K_SERIES[0]))
-    mh, ml = _two_prod(_c(_K_HI), s)
+    q = ar.const(_K3_LO) + z * ar.horner(tuple(ar.const(c) for c in _K_SERIES[1:]), z)
+    th, tl = _two_prod(s3, ar.const(_K_SERIES[0]), ar)      # s3 * RN32(K/3)
+    tl = tl + (s3 * q + s3l * ar.const(_K_SERIES[0]))
+    mh, ml = _two_prod(ar.const(_K_HI), s, ar)
     # s_lo enters through the derivative K (1 + s^2) of K (s + s^3/3)
-    ds = _c(_K_HI) * (s_lo + z * s_lo)
+    ds = ar.const(_K_HI) * (s_lo + z * s_lo)
     h, l = _two_sum(mh, th)
-    l = l + (ml + ((ds + _c(_K_LO) * s) + tl))
+    l = l + (ml + ((ds + ar.const(_K_LO) * s) + tl))
     lh, ll = _fast_two_sum(h, l)                  # log2(u), |lh| <= 1/2
     h, l0 = _two_sum(e, lh)
     return _fast_two_sum(h, l0 + ll)
@@ -428,53 +726,106 @@ def _log2_hilo(ax: ff.Float):
 _TL_FMT = FX(48, 47)           # tl, |tl| <= ulp(th) < 2^-16 for |th| <= 256
 
 
-def _exp2_hilo(th: ff.Float, tl: ff.Float) -> ff.Float:
+def _exp2_hilo(th, tl, ar=_FloatArith) -> ff.Float:
     """2^(th + tl) for |tl| <= ulp(th): th (clamped to +-200: beyond, the result is inf or 0
     either way) + tl (truncated to 2^-47) in fixed point, then ``_exp2_fixed`` (faithful) and
-    ldexp."""
-    th = _clamp_keep_nan(th, -200.0, 200.0)
-    t = ff.add(th.to_fixed(_T2_FMT, rounding="half_even", overflow="saturate"),
-               tl.to_fixed(_TL_FMT, rounding="half_even", overflow="saturate"), out=_T2_FMT)
+    ldexp.  th, tl in the arithmetic ``ar`` (``_pow``); the result a Float."""
+    th = ar.as_float(_clamp_keep_nan(th, -200.0, 200.0, ar))
+    thf = th.to_fixed(_T2_FMT, rounding="half_even", overflow="saturate")
+    tlf = ar.as_float(tl).to_fixed(_TL_FMT, rounding="half_even", overflow="saturate")
+    if word_level():
+        t = ff.Fixed(_add_low_words(thf.raw, tlf.raw), _T2_FMT, _trusted=True)
+    else:
+        t = ff.add(thf, tlf, out=_T2_FMT)
     p, k = _exp2_fixed(t)
     return ff.ldexp(p, k)
 
 
-def _is_int_odd(y: ff.Float):
+def _add_low_words(th: np.ndarray, tl: np.ndarray) -> np.ndarray:
+    """``add(th, tl, out=_T2_FMT)`` on words, th in _T2_FMT (2^-39), tl in _TL_FMT (2^-47):
+    th has no bits below 2^-39, so the sum floored to 2^-39 is th + floor(tl / 2^8);
+    wrapped to 48 bits as the op does (the formats allow a sum past 2^47; pow's clamp of
+    th to +-200 keeps it inside)."""
+    t = np.right_shift(tl, _I64(_TL_FMT.exp - _T2_FMT.exp), out=np.empty(np.shape(tl), _I64))
+    t += th
+    return _wrap_words(t, _T2_FMT)
+
+
+def _is_int_odd(y, ar=_FloatArith):
     """(integer, odd) lane masks of a finite y (|y| >= 2^24 is an even integer)."""
-    is_int = ff.floor(y) == y
-    h = y * _c(0.5)
-    return is_int, ff.flag_and(is_int, ff.floor(h) != h)
+    is_int = ar.floor(y) == y
+    h = y * ar.const(0.5)
+    return is_int, ar.flag_and(is_int, ar.floor(h) != h)
 
 
 @_nearest
 def pow(x, y, variant: str = "exact") -> ff.Float:
-    """x^y, C99 Annex F special values (module docstring)."""
+    """x^y, C99 Annex F special values (module docstring).  Where ``_native_binary32()``
+    holds, the binary32 steps run as numpy float32 operations (``_NativeArith``: the same
+    bits), the integer and conversion steps as before."""
     check_variant(variant)
     x, y = as_float32(x), as_float32(y)
     x, y = _broadcast(x, y)
+    if not _native_binary32():
+        return _pow(x, y, variant, _FloatArith)
+    with np.errstate(all="ignore"):        # (1-d: numpy turns 0-d results into scalars)
+        r = _pow(np.atleast_1d(x.bits).view(F32), np.atleast_1d(y.bits).view(F32), variant,
+                 _NativeArith)
+    return ff.Float(r.view(np.uint32).reshape(x.shape), ff.FLOAT32)
+
+
+def _pow(x, y, variant: str, ar):
+    """pow's program on x, y in the arithmetic ``ar`` (``_FloatArith`` or ``_NativeArith``)."""
     ax = abs(x)
     big = 2.0 ** 33                               # |y| >= 2^33 over/underflows unless |x| == 1
-    yc = _clamp_keep_nan(y, -big, big)
-    finite = ff.flag_and(ax > 0.0, ax < np.inf)
-    axs = ff.where(finite, ax, _c(1.0))           # keep the arithmetic of special lanes tame
+    yc = _clamp_keep_nan(y, -big, big, ar)
+    finite = ar.flag_and(ax > 0.0, ax < np.inf)
+    axs = ar.as_float(ar.where(finite, ax, ar.const(1.0)))   # the special lanes kept tame
     if variant == "exact":
-        lh, ll = _log2_hilo(axs)
-        th, tl = _two_prod(yc, lh)
+        lh, ll = _log2_hilo(axs, ar)
+        th, tl = _two_prod(yc, lh, ar)
         tl = tl + yc * ll
         th, tl = _fast_two_sum(th, tl)
-        mag = _exp2_hilo(th, tl)
+        mag = ar.of_float(_exp2_hilo(th, tl, ar))
     else:
-        mag = exp2(yc * _log2_fast(axs), "fast")
-    is_int, odd = _is_int_odd(yc)
-    mag = ff.where(ax == 1.0, _c(1.0), mag)       # pow(-1, +-inf) = 1, (-1)^n = +-1 exactly
-    mag = ff.where(ax == 0.0, ff.where(yc < 0.0, _c(np.inf), _c(0.0)), mag)
-    mag = ff.where(ax == np.inf, ff.where(yc < 0.0, _c(0.0), _c(np.inf)), mag)
-    sx = ff.where(x == 0.0, _c(1.0) / x, x)       # the sign of -0 shows as 1/-0 = -inf
+        mag = ar.of_float(exp2(ar.as_float(yc) * _log2_fast(axs), "fast"))
+    if ar is _NativeArith:
+        return _pow_specials_sparse(x, y, yc, ax, finite, mag)
+    return _pow_specials(x, y, yc, ax, finite, mag, ar)
+
+
+def _pow_specials(x, y, yc, ax, finite, mag, ar):
+    """C99 Annex F's special cases of pow on top of the magnitude ``mag`` (``_pow``'s names)."""
+    is_int, odd = _is_int_odd(yc, ar)
+    one = ar.const(1.0)
+    mag = ar.where(ax == 1.0, one, mag)            # pow(-1, +-inf) = 1, (-1)^n = +-1 exactly
+    mag = ar.where(ax == 0.0, ar.where(yc < 0.0, ar.const(np.inf), ar.const(0.0)), mag)
+    mag = ar.where(ax == np.inf, ar.where(yc < 0.0, ar.const(0.0), ar.const(np.inf)), mag)
+    sx = ar.where(x == 0.0, one / x, x)            # the sign of -0 shows as 1/-0 = -inf
     neg = sx < 0.0
-    r = ff.where(ff.flag_and(neg, odd), -mag, mag)
-    r = ff.where(ff.flag_and(neg, ff.flag_not(is_int), finite), const(_DEFAULT_NAN, bits=True), r)
-    r = ff.where(ff.flag_or(x != x, y != y), x + y, r)   # a quiet NaN (the first NaN operand)
-    return ff.where(ff.flag_or(y == 0.0, x == 1.0), _c(1.0), r)
+    r = ar.where(ar.flag_and(neg, odd), -mag, mag)
+    r = ar.where(ar.flag_and(neg, ar.flag_not(is_int), finite), ar.bits_const(_DEFAULT_NAN), r)
+    r = ar.where(ar.flag_or(x != x, y != y), x + y, r)    # a quiet NaN (the first NaN operand)
+    return ar.where(ar.flag_or(y == 0.0, x == 1.0), one, r)
+
+
+def _pow_specials_sparse(x, y, yc, ax, finite, mag):
+    """``_pow_specials`` on float32 arrays, run only on the lanes where it can differ from
+    ``mag`` (mag's own array receives them): every other lane has 0 < x < inf, x != 1 and
+    y neither 0 nor NaN, where each select keeps mag (|x| is not 0, 1 or inf; x > 0 so the
+    sign tests are false; no NaN; no y == 0 or x == 1).  Those lanes from the encodings:
+    bits(x) - 1 < 0x7f7fffff (mod 2^32) and |bits(y)| - 1 < 0x7f800000."""
+    xb, yb = x.view(np.uint32), y.view(np.uint32)
+    keep = (xb - np.uint32(1)) < np.uint32(0x7F7FFFFF)
+    keep &= xb != np.uint32(0x3F800000)
+    ya = yb & np.uint32(0x7FFFFFFF)
+    ya -= np.uint32(1)
+    keep &= ya < np.uint32(_POS_INF_BITS)
+    sel = ~keep
+    if sel.any():
+        mag[sel] = _pow_specials(x[sel], y[sel], yc[sel], ax[sel], finite[sel], mag[sel],
+                                 _NativeArith)
+    return mag
 
 
 def _log2_fast(ax):
