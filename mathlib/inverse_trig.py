@@ -29,9 +29,10 @@ import fixedfloat as ff
 from fixedfloat import Fixed, FixedFormat, from_fixed, to_fixed, where
 
 from . import fixed_kernels as FK
-from .bits import bits_as_fixed, quiet_nan, signbit
+from .bits import _QUIET, bits_as_fixed, quiet_nan, signbit
 from .constants import fixed_pi
 from .polynomial import as_float32, check_variant, const, evaluate
+from .word_level import word_level
 
 __all__ = ["asin", "acos"]
 
@@ -52,13 +53,18 @@ _BIT = FixedFormat(1, 0, False)
 _M24 = FixedFormat(24, 0, False)
 _LOW23 = FixedFormat(23, 0, False)
 _N_FMT = FixedFormat(16, 0)                  # ldexp's exponent
+_MZ_SHIFT = 36                               # acos's relative radicand: Mz 2^(36 + parity)
+_E_OFFSET = 62                               # its exponent: ((ez - parity) >> 1) - 62
+_ONE_BITS, _HALF_BITS = int(_ONE.bits), int(_HALF.bits)    # encodings of 1 and 1/2
+_INF_BITS = 0x7F800000
+_SIGN_BIT = 1 << 31
 
 
 def _parts(x):
     """The pieces both exact functions share: (X = bits of |x|, big = |x| > 1/2, a = |x| in
     fixed point, z = (1 - a)/2 exact, 1 + Q at T = z (big) or a^2)."""
     X = bits_as_fixed(abs(x))
-    big = X > 0x3F000000
+    big = X > _HALF_BITS
     a = to_fixed(abs(x), _A_FMT)
     z = Fixed.from_raw(ff.sub(_ONE_A, a, out=_A_FMT).raw, FK.X2_FMT)     # (1 - a) / 2
     onep = FK.one_plus_ratio("asin", where(big, z, ff.mul(a, a, out=FK.X2_FMT)))
@@ -67,7 +73,7 @@ def _parts(x):
 
 def _finish(x, X, y):
     """|x| > 1 (infinities included) -> the default NaN, NaN -> the quieted NaN."""
-    return where(X <= 0x3F800000, y, where(X <= 0x7F800000, DEFAULT_NAN, quiet_nan(x)))
+    return where(X <= _ONE_BITS, y, where(X <= _INF_BITS, DEFAULT_NAN, quiet_nan(x)))
 
 
 def _root(radicand: Fixed) -> Fixed:
@@ -101,7 +107,8 @@ def _acos_exact(x):
     ez = ff.cast(ff.shift(zb, 23, left=False), _E8)            # biased exponent of z
     parity = ff.cast(ez, _BIT)                                 # parity of d = ez - 150
     mz = Fixed.from_raw(ff.add(ff.cast(zb, _LOW23), 1 << 23, out=_M24).raw, _RAD_INT)
-    n_rel = where(parity == 1, ff.shift(mz, 37, left=True), ff.shift(mz, 36, left=True))
+    n_rel = where(parity == 1, ff.shift(mz, _MZ_SHIFT + 1, left=True),
+                  ff.shift(mz, _MZ_SHIFT, left=True))
     s = _root(where(rel, n_rel, Fixed.from_raw(ff.cast(z, _RAD_FMT).raw, _RAD_INT)))
     K = ff.mul(s, onep, out=FK.R_FMT)
     K2 = ff.add(K, K, out=FK.R_FMT)
@@ -109,9 +116,161 @@ def _acos_exact(x):
     small = ff.sub(_PIO2_R, where(neg, ff.neg(ax, out=FK.R_FMT), ax), out=FK.R_FMT)
     r = where(big, where(neg, ff.sub(_PI_R, K2, out=FK.R_FMT), K2), small)
     # 2^((d - 36 - parity)/2 + 31) with d = ez - 150: ((ez - parity) >> 1) - 62
-    e = ff.sub(ff.shift(ff.sub(ez, parity, out=_E8), 1, left=False), 62, out=_N_FMT)
+    e = ff.sub(ff.shift(ff.sub(ez, parity, out=_E8), 1, left=False), _E_OFFSET, out=_N_FMT)
     y = ff.ldexp(from_fixed(r), where(rel, e, Fixed.from_raw(np.array(0), _N_FMT)))
     return _finish(x, X, y)
+
+
+# ------------------------------------------------------------------ word-level twins
+# The exact programs above on int64 / uint32 words (mathlib.word_level): the same floors,
+# wraps and selects, the same bits; the Float steps (from_fixed, ldexp, x + x q) and the
+# fitted kernel (FK.one_plus_ratio) stay calls.  Lanes with |x| > 1 (infinities and NaNs
+# included) are evaluated as |x| = 1: ``_finish`` replaces whatever those lanes compute
+# (a select; no flags), so their intermediate values never reach a result.  Selects are
+# y ^ ((v ^ y) & m) with m = 0 or all ones (the branch-free form of ``where``).
+
+def _wrap(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
+    """v (int64, in place) reduced into ``fmt``'s raw range: the ops' "high bits wrapped"."""
+    if fmt.signed:
+        h = np.int64(1 << (fmt.size - 1))
+        v += h
+        v &= np.int64((1 << fmt.size) - 1)
+        v -= h
+    else:
+        v &= np.int64((1 << fmt.size) - 1)
+    return v
+
+
+def _select(m: np.ndarray, v: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """v where the mask m is all ones, y where it is 0 (into y, in place)."""
+    t = v ^ y
+    t &= m
+    y ^= t
+    return y
+
+
+def _parts_words(xb: np.ndarray):
+    """``_parts`` on the encodings xb (uint32): (X = |x|'s encoding, unclamped, for
+    ``_finish_words``; then for min(|x|, 1): the mask of big = |x| > 1/2, a, z, onep)."""
+    X = xb & np.uint32(_SIGN_BIT - 1)                              # |x|'s encoding (abs)
+    # to_fixed(|x|, fixed<32,31>, toward zero): |x| 2^31 is exact in float64 (a power-of-two
+    # scaling of a binary32 value <= 1, subnormals included), astype truncates toward zero
+    a = np.minimum(X, np.uint32(_ONE_BITS)).view(np.float32) * np.float64(2.0 ** _A_FMT.exp)
+    a = a.astype(np.int64)                                        # 0 <= a <= 2^31
+    # |x| > 1/2 <=> a > 2^30 (the binary32 values above 1/2 start at 1/2 + 2^-24)
+    big = np.subtract(_ONE_A.raw >> 1, a)
+    big >>= 63                                                    # all ones where a > 2^30
+    # z = (1 - a) into fixed<32,31> read as fixed<32,32>: 0 <= 2^31 - a <= 2^31, no wrap
+    z = np.subtract(_ONE_A.raw, a)
+    # a^2 floored into fixed<32,32> (a <= 2^31: the product fits int64); it is selected only
+    # where |x| <= 1/2, a <= 2^30, so its wrap at 2^32 never shows
+    T = a * a
+    T >>= 2 * _A_FMT.exp - FK.X2_FMT.exp
+    onep = FK.one_plus_ratio("asin", Fixed(_select(big, z, T), FK.X2_FMT, _trusted=True)).raw
+    return X, big, a, z, onep
+
+
+def _radicand_words(z: np.ndarray) -> np.ndarray:
+    """cast(z, fixed<61,62>)'s raw: z << 30, wrapped to 61 bits (a new array)."""
+    n = z << (_RAD_FMT.exp - FK.X2_FMT.exp)
+    return _wrap(n, _RAD_FMT)
+
+
+def _root_words(n: np.ndarray) -> np.ndarray:
+    """``_root``'s raw: floor(sqrt(n)) of radicand words 0 <= n < 2^61 (exact, as ``ff.sqrt``),
+    from a float64 estimate on int64 words (converted several times faster than uint64):
+    float64(n) and its sqrt are within 1.5 2^-53 relative of sqrt(n) < 2^30.5, i.e. within
+    2^-21.9; plus 2^-19 (rounded to 2^-23) the estimate lies in (sqrt(n), sqrt(n) + 2^-18),
+    so its truncation r is floor(sqrt(n)) or one more, and r^2 > n (r^2 fits int64) tells."""
+    r = np.sqrt(n.astype(np.float64))
+    r += 2.0 ** -19
+    r = r.astype(np.int64)
+    t = r * r
+    np.subtract(n, t, out=t)
+    t >>= 63                                     # -1 where r^2 > n
+    r += t
+    return r
+
+
+def _times_onep(v: np.ndarray, v_exp: int, onep: np.ndarray) -> np.ndarray:
+    """mul(v, onep, out=R_FMT) for 0 <= v <= 2^31 at exponent v_exp: the product (|.| <= 2^62:
+    fits int64) floored to R_FMT.exp by >> (floor).  No wrap: the shift (2) leaves
+    |.| <= 2^60, inside R_FMT's 62 signed bits."""
+    p = v * onep
+    p >>= v_exp + FK.ONEQ_FMT.exp - FK.R_FMT.exp
+    return p
+
+
+def _finish_words(x: ff.Float, xb: np.ndarray, X: np.ndarray, y: np.ndarray) -> ff.Float:
+    """``_finish`` on encodings (flat), in x's shape: y where |x| <= 1, the default NaN for
+    1 < |x| <= inf, x with its quiet bit set (``quiet_nan``: an add of 2^22 where the bit is
+    clear = an or) for NaNs."""
+    out = xb | np.uint32(_QUIET)
+    np.copyto(out, DEFAULT_NAN.bits, where=X <= np.uint32(_INF_BITS))
+    np.copyto(out, y, where=X <= np.uint32(_ONE_BITS))
+    return ff.Float(out.reshape(x.shape), ff.FLOAT32)
+
+
+def _asin_exact_words(x: ff.Float) -> ff.Float:
+    """``_asin_exact`` on words (twin; the same bits)."""
+    xb = x.bits.reshape(-1)
+    X, big, a, z, onep = _parts_words(xb)
+    K = _times_onep(_root_words(_radicand_words(z)), _ROOT_FMT.exp, onep)
+    K += K                                        # K + K: s < 2^30.5, |K| < 2^59.5: no wrap
+    r = np.subtract(_PIO2_R.raw, K, out=K)
+    r = from_fixed(Fixed(_wrap(r, FK.R_FMT), FK.R_FMT, _trusted=True)).bits
+    q = onep - FK.ONE_Q.raw                       # sub(onep, ONE_Q, out=Q_FMT): exact, then
+    q <<= FK.Q_FMT.exp - FK.ONEQ_FMT.exp          # at Q_FMT's exponent, wrapped
+    q = from_fixed(Fixed(_wrap(q, FK.Q_FMT), FK.Q_FMT, _trusted=True))
+    xf = ff.Float(xb, ff.FLOAT32)
+    y = (xf + xf * q).bits                        # a new array (selected into below)
+    r ^= xb & np.uint32(_SIGN_BIT)                # where(signbit, -r, r): neg flips the sign
+    return _finish_words(x, xb, X, _select(big.astype(np.uint32), r, y))
+
+
+def _acos_exact_words(x: ff.Float) -> ff.Float:
+    """``_acos_exact`` on words (twin; the same bits)."""
+    xb = x.bits.reshape(-1)
+    X, big, a, z, onep = _parts_words(xb)
+    neg = (xb.view(np.int32) >> 31).astype(np.int64)              # all ones where signbit(x)
+    # zb = bits(from_fixed(z)) is used only on rel lanes, where z is exact in binary32
+    # (x > 1/2 a multiple of 2^-24: z <= 2^30 a multiple of 2^7) in every mode, and normal:
+    # the encoding of the integer z is zb with its exponent field X2_FMT.exp higher
+    zi = z.astype(np.float32).view(np.uint32).astype(np.int64)
+    rel = np.subtract(z, 1)                       # rel = big, not neg, z != 0 (z >= 2^-32 is
+    rel >>= 63                                    # normal: z != 0 <=> zb != 0)
+    rel |= neg
+    np.bitwise_not(rel, out=rel)
+    rel &= big
+    ez = zi >> _LOW23.size                        # biased exponent of z, plus X2_FMT.exp
+    parity = ez & 1                               # (X2_FMT.exp is even: the same parity)
+    zi &= np.int64((1 << _LOW23.size) - 1)
+    zi |= np.int64(1 << _LOW23.size)              # Mz: + 2^23 on 23 bits = or, < 2^24
+    zi <<= parity + _MZ_SHIFT                     # Mz 2^(36 + parity) < 2^61: no wrap
+    s = _root_words(_select(rel, zi, _radicand_words(z)))
+    K2 = _times_onep(s, _ROOT_FMT.exp, onep)
+    K2 += K2                                      # s < 2^30.5, |K| < 2^59.5: no wrap
+    ax = _times_onep(a, _A_FMT.exp, onep)         # |x| (1 + Q), |ax| <= 2^60
+    ax ^= neg
+    ax -= neg                                     # neg(ax): no wrap (|ax| <= 2^60)
+    r = np.subtract(_PIO2_R.raw, ax, out=ax)      # small: |r| < 2^60 + pi/2 2^59 < 2^61,
+    far = np.subtract(_PI_R.raw, K2)              # no wrap; x < -1/2: pi - 2 K, wrapped
+    r = _select(big, _select(neg, _wrap(far, FK.R_FMT), K2), r)
+    # e = ((ez - parity) >> 1) - 62 in fixed<16,0> (ez - parity >= 0 in 8 bits: no wrap;
+    # the result is in [-62, 65]); 0 off the rel lanes
+    ez -= parity
+    ez -= FK.X2_FMT.exp
+    ez >>= 1
+    ez -= _E_OFFSET
+    ez &= rel
+    y = from_fixed(Fixed(r, FK.R_FMT, _trusted=True)).bits
+    # ldexp(y, e) is exact in every mode: y = 0 or normal with 2^-59 <= |y| < 4 (a nonzero
+    # R_FMT value), e in [-62, 65]: y 2^e stays normal (2^-121 .. 2^67); so an add of e to
+    # y's exponent field, where y != 0
+    ez <<= _LOW23.size
+    ez *= y != 0
+    y += ez.astype(np.uint32)
+    return _finish_words(x, xb, X, y)
 
 
 def _fast_arg(x):
@@ -127,7 +286,7 @@ def asin(x, variant: str = "exact") -> ff.Float:
     check_variant(variant)
     x = as_float32(x)
     if variant == "exact":
-        return _asin_exact(x)
+        return _asin_exact_words(x) if word_level() else _asin_exact(x)
     a, big, t = _fast_arg(x)
     neg = signbit(x)
     off = where(neg, -_PIO2_HI, _PIO2_HI)
@@ -141,6 +300,10 @@ def acos(x, variant: str = "exact") -> ff.Float:
     check_variant(variant)
     x = as_float32(x)
     if variant == "exact":
+        # (the twin leaves out two Float operations that never round here, from_fixed(z) and
+        # ldexp; under stochastic rounding each would still take a number of the stream)
+        if word_level() and ff.current_rounding() != "stochastic":
+            return _acos_exact_words(x)
         return _acos_exact(x)
     a, big, t = _fast_arg(x)
     neg = signbit(x)
