@@ -13,6 +13,9 @@ square root on the PE's integer ALU; one rounding at the end):
 * acos, |x| <= 1/2 and x < -1/2: pi/2 - x (1 + Q), pi - 2 s (1 + Q) (results >= pi/3); x > 1/2:
   2 s (1 + Q) with s to *relative* precision (acos(1 - 2^-24) ~ 2^-11.5): the square root of
   z's significand, the exponent to one ldexp.
+On the fast engine with nothing counting, the exact variants run as word-level twins of
+these operations (``mathlib.word_level``; the same bits, tests/mathlib/
+test_word_level_inverse_trig.py).
 fast variants: binary32 as before: s = sqrt((1 - |x|)/2) by the float square root, the fast
 kernel k(t) in binary32 (x*x and Horner multiplies flushing to zero: ``ftz="horner"``, the
 same bits by ``mathlib.polynomial.check_ftz_horner``), then the formulas above.
@@ -153,10 +156,10 @@ def _parts_words(xb: np.ndarray):
     """``_parts`` on the encodings xb (uint32): (X = |x|'s encoding, unclamped, for
     ``_finish_words``; then for min(|x|, 1): the mask of big = |x| > 1/2, a, z, onep)."""
     X = xb & np.uint32(_SIGN_BIT - 1)                              # |x|'s encoding (abs)
-    # to_fixed(|x|, fixed<32,31>, toward zero): |x| 2^31 is exact in float64 (a power-of-two
-    # scaling of a binary32 value <= 1, subnormals included), astype truncates toward zero
-    a = np.minimum(X, np.uint32(_ONE_BITS)).view(np.float32) * np.float64(2.0 ** _A_FMT.exp)
-    a = a.astype(np.int64)                                        # 0 <= a <= 2^31
+    # to_fixed(|x|, fixed<32,31>, toward zero): |x| 2^31 is exact in binary32 (a power-of-two
+    # scaling of a value <= 1 into the normal range, subnormals included), astype truncates
+    a = np.minimum(X, np.uint32(_ONE_BITS)).view(np.float32)
+    a = (a * np.float32(2.0 ** _A_FMT.exp)).astype(np.int64)     # 0 <= a <= 2^31
     # |x| > 1/2 <=> a > 2^30 (the binary32 values above 1/2 start at 1/2 + 2^-24)
     big = np.subtract(_ONE_A.raw >> 1, a)
     big >>= 63                                                    # all ones where a > 2^30
@@ -192,6 +195,35 @@ def _root_words(n: np.ndarray) -> np.ndarray:
     return r
 
 
+def _from_fixed_words(raw: np.ndarray, fmt: FixedFormat) -> np.ndarray:
+    """from_fixed(Fixed(raw, fmt)).bits for the formats here (size <= 62, 0 < exp <= 126),
+    on words in nearest-even (other modes: the operation).  Flush-to-zero cannot change it:
+    nonzero values are >= 2^-exp, normal.  Up to 53 bits: float64(raw) is exact, one
+    rounding to binary32.  Wider: raw rounded to odd at bit J = size - 53 (the bits below
+    ORed into bit J: <= 53 significant bits, exact in float64), then rounded to binary32,
+    equals one rounding (Boldo & Melquiond 2008) where binary32's half ulp lies above bit
+    J + 1, |raw| >= 2^(J + 25); below that float64(raw) itself is exact."""
+    if ff.current_rounding() != "half_even" or not 0 < fmt.exp <= -ff.FLOAT32.emin \
+            or fmt.size > 62:
+        return from_fixed(Fixed(raw, fmt, _trusted=True)).bits
+    if fmt.size > 53:
+        J = fmt.size - 53
+        low = np.int64((1 << J) - 1)
+        sticky = raw & low
+        sticky += low
+        sticky &= np.int64(1 << J)                # 2^J where a bit below J is set
+        v = raw & ~low
+        v |= sticky
+        tiny = raw + np.int64(1 << (J + 25))
+        tiny >>= J + 26                           # 0 where |raw| < 2^(J + 25) (-2^(J+25) too)
+        np.copyto(v, raw, where=tiny == 0)
+    else:
+        v = raw
+    f = v.astype(np.float64)
+    f *= 2.0 ** -fmt.exp                          # exact (normal range)
+    return f.astype(np.float32).view(np.uint32)
+
+
 def _times_onep(v: np.ndarray, v_exp: int, onep: np.ndarray) -> np.ndarray:
     """mul(v, onep, out=R_FMT) for 0 <= v <= 2^31 at exponent v_exp: the product (|.| <= 2^62:
     fits int64) floored to R_FMT.exp by >> (floor).  No wrap: the shift (2) leaves
@@ -218,10 +250,10 @@ def _asin_exact_words(x: ff.Float) -> ff.Float:
     K = _times_onep(_root_words(_radicand_words(z)), _ROOT_FMT.exp, onep)
     K += K                                        # K + K: s < 2^30.5, |K| < 2^59.5: no wrap
     r = np.subtract(_PIO2_R.raw, K, out=K)
-    r = from_fixed(Fixed(_wrap(r, FK.R_FMT), FK.R_FMT, _trusted=True)).bits
+    r = _from_fixed_words(_wrap(r, FK.R_FMT), FK.R_FMT)
     q = onep - FK.ONE_Q.raw                       # sub(onep, ONE_Q, out=Q_FMT): exact, then
     q <<= FK.Q_FMT.exp - FK.ONEQ_FMT.exp          # at Q_FMT's exponent, wrapped
-    q = from_fixed(Fixed(_wrap(q, FK.Q_FMT), FK.Q_FMT, _trusted=True))
+    q = ff.Float(_from_fixed_words(_wrap(q, FK.Q_FMT), FK.Q_FMT), ff.FLOAT32)
     xf = ff.Float(xb, ff.FLOAT32)
     y = (xf + xf * q).bits                        # a new array (selected into below)
     r ^= xb & np.uint32(_SIGN_BIT)                # where(signbit, -r, r): neg flips the sign
@@ -263,7 +295,7 @@ def _acos_exact_words(x: ff.Float) -> ff.Float:
     ez >>= 1
     ez -= _E_OFFSET
     ez &= rel
-    y = from_fixed(Fixed(r, FK.R_FMT, _trusted=True)).bits
+    y = _from_fixed_words(r, FK.R_FMT)
     # ldexp(y, e) is exact in every mode: y = 0 or normal with 2^-59 <= |y| < 4 (a nonzero
     # R_FMT value), e in [-62, 65]: y 2^e stays normal (2^-121 .. 2^67); so an add of e to
     # y's exponent field, where y != 0
