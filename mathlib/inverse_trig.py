@@ -299,9 +299,10 @@ def _acos_exact_words(x: ff.Float) -> ff.Float:
     # ldexp(y, e) is exact in every mode: y = 0 or normal with 2^-59 <= |y| < 4 (a nonzero
     # R_FMT value), e in [-62, 65]: y 2^e stays normal (2^-121 .. 2^67); so an add of e to
     # y's exponent field, where y != 0
-    ez <<= _LOW23.size
-    ez *= y != 0
-    y += ez.astype(np.uint32)
+    e = ez.astype(np.uint32)                      # e mod 2^32: the add wraps the same way
+    e <<= _LOW23.size
+    np.copyto(e, 0, where=y == 0)
+    y += e
     return _finish_words(x, xb, X, y)
 
 
