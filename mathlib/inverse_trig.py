@@ -61,6 +61,7 @@ _E_OFFSET = 62                               # its exponent: ((ez - parity) >> 1
 _ONE_BITS, _HALF_BITS = int(_ONE.bits), int(_HALF.bits)    # encodings of 1 and 1/2
 _INF_BITS = 0x7F800000
 _SIGN_BIT = 1 << 31
+_BIAS = _ONE_BITS >> _LOW23.size             # binary32's exponent bias
 
 
 def _parts(x):
@@ -265,21 +266,22 @@ def _acos_exact_words(x: ff.Float) -> ff.Float:
     xb = x.bits.reshape(-1)
     X, big, a, z, onep = _parts_words(xb)
     neg = (xb.view(np.int32) >> 31).astype(np.int64)              # all ones where signbit(x)
-    # zb = bits(from_fixed(z)) is used only on rel lanes, where z is exact in binary32
-    # (x > 1/2 a multiple of 2^-24: z <= 2^30 a multiple of 2^7) in every mode, and normal:
-    # the encoding of the integer z is zb with its exponent field X2_FMT.exp higher
-    zi = z.astype(np.float32).view(np.uint32).astype(np.int64)
-    rel = np.subtract(z, 1)                       # rel = big, not neg, z != 0 (z >= 2^-32 is
-    rel >>= 63                                    # normal: z != 0 <=> zb != 0)
-    rel |= neg
-    np.bitwise_not(rel, out=rel)
-    rel &= big
-    ez = zi >> _LOW23.size                        # biased exponent of z, plus X2_FMT.exp
-    parity = ez & 1                               # (X2_FMT.exp is even: the same parity)
-    zi &= np.int64((1 << _LOW23.size) - 1)
-    zi |= np.int64(1 << _LOW23.size)              # Mz: + 2^23 on 23 bits = or, < 2^24
-    zi <<= parity + _MZ_SHIFT                     # Mz 2^(36 + parity) < 2^61: no wrap
-    s = _root_words(_select(rel, zi, _radicand_words(z)))
+    # rel = big, not neg, zb != 0: on the lanes that reach a result (|x| <= 1; z = 0 only
+    # at |x| = 1) that is 1/2 < x < 1, one range test of the encoding (negative x wrap above)
+    rel = xb - np.uint32(_HALF_BITS + 1)
+    rel = rel < np.uint32(_ONE_BITS - _HALF_BITS - 1)
+    rel = rel.astype(np.int64)
+    np.negative(rel, out=rel)                     # all ones on rel lanes
+    # zb = bits(from_fixed(z)) matters on rel lanes only, where z is exact in binary32 (x > 1/2
+    # a multiple of 2^-24: z <= 2^30 a multiple of 2^7) in every mode, and normal: the integer
+    # z's encoding has zb's significand Mz and biased exponent E = ez + X2_FMT.exp (even: the
+    # same parity).  Mz 2^(36 + parity) = z 2^(150 - E) 2^(36 + (E & 1)) = z << (186 - (E & ~1))
+    # (z in [1, 2^31): a left shift by 30..60; < 2^61 on rel lanes: no wrap)
+    E = (z.astype(np.float32).view(np.uint32) >> np.uint32(_LOW23.size)).astype(np.int64)
+    n_rel = E & np.int64(~1)
+    np.subtract(_BIAS + _LOW23.size + _MZ_SHIFT, n_rel, out=n_rel)
+    np.left_shift(z, n_rel, out=n_rel)
+    s = _root_words(_select(rel, n_rel, _radicand_words(z)))
     K2 = _times_onep(s, _ROOT_FMT.exp, onep)
     K2 += K2                                      # s < 2^30.5, |K| < 2^59.5: no wrap
     ax = _times_onep(a, _A_FMT.exp, onep)         # |x| (1 + Q), |ax| <= 2^60
@@ -288,18 +290,16 @@ def _acos_exact_words(x: ff.Float) -> ff.Float:
     r = np.subtract(_PIO2_R.raw, ax, out=ax)      # small: |r| < 2^60 + pi/2 2^59 < 2^61,
     far = np.subtract(_PI_R.raw, K2)              # no wrap; x < -1/2: pi - 2 K, wrapped
     r = _select(big, _select(neg, _wrap(far, FK.R_FMT), K2), r)
-    # e = ((ez - parity) >> 1) - 62 in fixed<16,0> (ez - parity >= 0 in 8 bits: no wrap;
-    # the result is in [-62, 65]); 0 off the rel lanes
-    ez -= parity
-    ez -= FK.X2_FMT.exp
-    ez >>= 1
-    ez -= _E_OFFSET
-    ez &= rel
+    # e = ((ez - parity) >> 1) - 62 = (ez >> 1) - 62 = (E >> 1) - X2_FMT.exp / 2 - 62 in
+    # fixed<16,0> (ez - parity >= 0 in 8 bits: no wrap; e in [-62, 65]); 0 off the rel lanes
+    E >>= 1
+    E -= FK.X2_FMT.exp // 2 + _E_OFFSET
+    E &= rel
     y = _from_fixed_words(r, FK.R_FMT)
     # ldexp(y, e) is exact in every mode: y = 0 or normal with 2^-59 <= |y| < 4 (a nonzero
     # R_FMT value), e in [-62, 65]: y 2^e stays normal (2^-121 .. 2^67); so an add of e to
     # y's exponent field, where y != 0
-    e = ez.astype(np.uint32)                      # e mod 2^32: the add wraps the same way
+    e = E.astype(np.uint32)                       # e mod 2^32: the add wraps the same way
     e <<= _LOW23.size
     np.copyto(e, 0, where=y == 0)
     y += e
