@@ -274,7 +274,7 @@ def _acos_exact_words(x: ff.Float) -> ff.Float:
     np.negative(rel, out=rel)                     # all ones on rel lanes
     # zb = bits(from_fixed(z)) matters on rel lanes only, where z is exact in binary32 (x > 1/2
     # a multiple of 2^-24: z <= 2^30 a multiple of 2^7) in every mode, and normal: the integer
-    # z's encoding has zb's significand Mz and biased exponent E = ez + X2_FMT.exp (even: the
+    # z's encoding has zb's significand Mz and biased exponent E = ez + X2_FMT.exp (that even: the
     # same parity).  Mz 2^(36 + parity) = z 2^(150 - E) 2^(36 + (E & 1)) = z << (186 - (E & ~1))
     # (z in [1, 2^31): a left shift by 30..60; < 2^61 on rel lanes: no wrap)
     E = (z.astype(np.float32).view(np.uint32) >> np.uint32(_LOW23.size)).astype(np.int64)
@@ -296,8 +296,8 @@ def _acos_exact_words(x: ff.Float) -> ff.Float:
     E -= FK.X2_FMT.exp // 2 + _E_OFFSET
     E &= rel
     y = _from_fixed_words(r, FK.R_FMT)
-    # ldexp(y, e) is exact in every mode: y = 0 or normal with 2^-59 <= |y| < 4 (a nonzero
-    # R_FMT value), e in [-62, 65]: y 2^e stays normal (2^-121 .. 2^67); so an add of e to
+    # ldexp(y, e) is exact in every mode: y = 0 or normal with 2^-59 <= |y| <= 4 (a nonzero
+    # R_FMT value, rounded), e in [-62, 65]: y 2^e stays normal (2^-121 .. 2^67); so an add of e to
     # y's exponent field, where y != 0
     e = E.astype(np.uint32)                       # e mod 2^32: the add wraps the same way
     e <<= _LOW23.size
