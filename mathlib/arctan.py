@@ -35,6 +35,7 @@ from . import fixed_kernels as FK
 from .bits import bits_as_fixed, quiet_nan, signbit
 from .constants import fixed_pi
 from .polynomial import as_float32, check_variant, const, evaluate
+from .word_level import word_level
 
 __all__ = ["atan", "atan2", "shift_right_by"]
 
@@ -60,12 +61,89 @@ _ZERO_R = Fixed.from_raw(np.array(0), FK.R_FMT)
 _PIO4_R = fixed_pi(1, 4, FK.R_FMT)
 _PIO2_R = fixed_pi(1, 2, FK.R_FMT)
 _PI_R = fixed_pi(1, 1, FK.R_FMT)
+_I64 = np.int64
+_SIGN_BIT = 1 << 31                          # binary32 encodings (sign, exponent, quiet bit)
+_INF_BITS = 0x7F800000
+_QUIET_BIT = 1 << 22
+_FRAC_MASK = (1 << 23) - 1
+_HIDDEN = 1 << 23
+_BIAS = 127
+
+
+def _wrap(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
+    """int64 words ``v`` reduced modulo 2^size into ``fmt``'s range, in place (an op's
+    "high bits wrapped" into ``out``)."""
+    if fmt.signed:
+        sh = _I64(64 - fmt.size)
+        v <<= sh
+        v >>= sh
+    else:
+        v &= _I64((1 << fmt.size) - 1)
+    return v
+
+
+def _trunc_div(num: np.ndarray, den: np.ndarray, s: int) -> np.ndarray:
+    """trunc(num 2^s / den) for int64 words, den > 0 and |num| 2^s < 2^63 (``ff.div``'s
+    quotient toward zero, before its wrap): the magnitude floored, the sign put back."""
+    neg = num < 0
+    q = np.abs(num)
+    q <<= _I64(s)
+    q //= den
+    np.negative(q, out=q, where=neg)
+    return q
+
+
+def _trusted(raw: np.ndarray, fmt: FixedFormat) -> Fixed:
+    """Words already in ``fmt``'s range (the caller's wrap or range argument) as a Fixed."""
+    return Fixed(raw, fmt, _trusted=True)
+
+
+def _pick(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``where(c, a, b)`` for int64 words with |a - b| < 2^63, as b + c (a - b): cheaper
+    than a masked select on unpredictable lanes.  Overwrites ``a``."""
+    a -= b
+    a *= c
+    a += b
+    return a
+
+
+_F64_BITS = 53                               # from_fixed's exact float64 path: size <= 53
+
+
+def _narrowed_to_odd(r: np.ndarray, fmt: FixedFormat) -> Fixed:
+    """Words ``r`` of ``fmt`` (wider than 53 bits) truncated to 53 bits with the dropped
+    bits ORed into the last kept one (round to odd at 2^-(exp - drop)), in place.  Where
+    |r| >= 2^(size - 28) the result keeps >= 26 significant bits, and rounding it to
+    binary32 in any mode gives the rounding of r itself (Boldo & Melquiond 2008, as
+    ``fixedfloat.float_convert`` uses it): ``from_fixed`` of it has r's bits, by its exact
+    float64 path (float_convert's 53-bit round to odd of wider formats costs ~60x more);
+    0 stays 0."""
+    drop = fmt.size - _F64_BITS
+    sticky = (r & _I64((1 << drop) - 1)) != 0
+    r >>= _I64(drop)
+    r |= sticky
+    return _trusted(r, FixedFormat(_F64_BITS, fmt.exp - drop, fmt.signed))
+
+
+def _log_shift_total(stages) -> int | None:
+    """sum(stages) when ``stages`` are the descending powers of two 2^j, ..., 2, 1: then
+    ``shift_right_by``'s stages shift by min(n, sum) in all (n < 2^(j+1): its binary digits;
+    larger n: every stage fires, n - 2^(j+1) + 2^i >= 2^i left at stage 2^i); else None."""
+    j = len(stages) - 1
+    return sum(stages) if tuple(stages) == tuple(1 << i for i in range(j, -1, -1)) else None
 
 
 def shift_right_by(v: Fixed, n: Fixed, stages=(16, 8, 4, 2, 1)) -> Fixed:
     """v >> n (floor) for a per-lane shift count n (an unsigned 8-bit Fixed, 0 <= n <
     2 * stages[0]): a log shifter, one shift-and-select per stage, the count's bits taken
-    off by compare-and-subtract (no data-dependent control flow)."""
+    off by compare-and-subtract (no data-dependent control flow).  Where ``word_level()``
+    allows it and the stages are descending powers of two, one numpy ``>>`` by
+    min(n, sum(stages)) gives the same bits (``_log_shift_total``)."""
+    total = _log_shift_total(stages)
+    if total is not None and word_level():
+        raw = v.raw
+        k = np.clip(np.asarray(n.raw), 0, total).astype(raw.dtype)   # n < 0: no stage fires
+        return _trusted(np.right_shift(raw, k), v.fmt)   # a floor stays in v's format
     for k in stages:
         c = n >= k
         v = where(c, ff.shift(v, k, left=False), v)
@@ -84,7 +162,10 @@ def _atan_exact(x):
     log shift (t = 0 for be > 158, where |t| < 2^-31).
     Q = t^2 P(t^2) of the atan_r kernel in fixed point.  Pieces 1 and 2 need absolute
     precision only (results >= 0.46): t's 2^-31 truncation costs < 0.02 ulp.  One rounding
-    (piece 0: two, head and x Q, < 0.03 ulp for the second)."""
+    (piece 0: two, head and x Q, < 0.03 ulp for the second).  Where ``word_level()`` allows
+    it, ``_atan_exact_words`` gives the same bits."""
+    if word_level():
+        return _atan_exact_words(x)
     ax = abs(x)
     X = bits_as_fixed(ax)
     hi16 = ff.cast(ff.shift(X, 16, left=False), _U16)
@@ -108,9 +189,89 @@ def _atan_exact(x):
     return where(X <= 0x7F800000, y, quiet_nan(x))
 
 
+def _atan_exact_words(x):
+    """``_atan_exact``'s operations with their integer part on int64 words (the same bits):
+    the pieces' flags, a, num, den, the division, the shift and t as words; the kernel
+    (``FK.one_plus_ratio``), the conversions and the binary32 head as the operations."""
+    shape = x.shape
+    (x,) = _flat(shape, x)
+    ax = abs(x)
+    X = ax.bits.astype(_I64)                                  # bits_as_fixed(ax)
+    mid = X >= _SPLIT_HI16[0] << 16                           # hi16 >= v: the low halves are 0
+    big = X >= _SPLIT_HI16[1] << 16
+    be = X >> _I64(23)                                        # biased exponent (< 256)
+    M = X & _I64(_FRAC_MASK)
+    M |= _I64(_HIDDEN)
+    # a = to_fixed(ax) on the lanes that use it (a < 2, be <= 127; rounding "zero" = floor
+    # for a >= 0): M 2^(be - 150 + 31) = (M 2^8) 2^-(127 - be) (subnormals: 0 either way)
+    sh = _I64(_BIAS) - be
+    np.clip(sh, 0, 63, out=sh)
+    a = M << _I64(_A_FMT.exp - 23)
+    a >>= sh
+    one = _I64(int(_ONE_NUM.raw))
+    h = a >> _I64(_A_FMT.exp - _NUM_FMT.exp)                  # a at 2^-30: floor
+    h *= X < _SPLIT_HI16[1] << 16                             # 0 on the a >= 2 lanes: there
+    num = h - one                                             # num = -1 (a - 1 elsewhere,
+    h += one                                                  # in [-2^30, 2^30)), den = 1 +
+    M <<= _I64(_DEN_FMT.exp - 23)                             # (Ma 2^-23 - 1) (a + 1 else,
+    M -= one                                                  # < 3 2^30; Ma 2^-23 < 2): no
+    M *= big                                                  # wrap
+    den = h
+    den += M
+    # den >= 2^30 (no x/0); |num| <= den: |q| <= 2^31 at 2^-31, and q = 2^31 needs num = den
+    # > 0, which no lane has (num < den): q fits _T_FMT, no wrap
+    q = _trunc_div(num, den, _T_FMT.exp - _NUM_FMT.exp + _DEN_FMT.exp)
+    # t: q >> (be - 127) on the a >= 2 lanes (be - 127 in 1..128, shift_right_by's floor;
+    # 0 from be - 127 >= 32 on: the far lanes), q on 1/2 <= a < 2 (shift 0: be <= 127),
+    # a (< 2^30: the cast keeps it) below
+    be -= _I64(_BIAS)
+    np.clip(be, 0, 31, out=be)
+    t = q
+    t >>= be
+    t *= X < (_BIAS + 32) << 23
+    t = _pick(mid, t, a)
+    x2 = t * t                                                # |t| <= 2^31: t^2 <= 2^62
+    x2 >>= _I64(2 * _T_FMT.exp - FK.X2_FMT.exp)
+    _wrap(x2, FK.X2_FMT)
+    onep = FK.one_plus_ratio("atan_r", _trusted(x2, FK.X2_FMT)).raw
+    # off + t (1 + Q) at 2^-60: the product's wrap and the sum's are one wrap of the exact
+    # sum (|t onep| <= 2^62: the floored product and off stay below 2^62 in int64)
+    r = t * onep
+    r >>= _I64(_T_FMT.exp + FK.ONEQ_FMT.exp - FK.U_FMT.exp)
+    r += mid * _I64(int(_PIO4_U.raw))                         # off: pi/4 on 1/2 <= a < 2,
+    r += big * _I64(int(_PIO2_U.raw) - int(_PIO4_U.raw))      # pi/2 on a >= 2
+    _wrap(r, FK.U_FMT)
+    rf = from_fixed(_narrowed_to_odd(r, FK.U_FMT))            # r >= 0.45 where it is used
+    qr = onep - _I64(int(FK.ONE_Q.raw))                       # exact at 2^-30, then at 2^-31
+    qr <<= _I64(FK.Q_FMT.exp - FK.ONEQ_FMT.exp)
+    qf = from_fixed(_trusted(_wrap(qr, FK.Q_FMT), FK.Q_FMT))
+    y = np.where(mid, rf.bits, (ax + ax * qf).bits)
+    return _finish_sign_nan(y, x.bits, X > _INF_BITS, x.bits, shape)
+
+
+def _flat(shape, *xs) -> list:
+    """The binary32 ``xs`` broadcast to ``shape`` as rows of lanes (the twins work on 1-d
+    words; the operations broadcast the same way)."""
+    return [ff.Float(np.broadcast_to(x.bits, shape).reshape(-1), x.fmt) for x in xs]
+
+
+def _finish_sign_nan(y: np.ndarray, s: np.ndarray, nan: np.ndarray, n: np.ndarray,
+                     shape) -> ff.Float:
+    """The binary32 encodings ``y`` (in place) with the sign bit of the encodings ``s``
+    applied (``where(signbit(s), -y, y)``: a negation flips the sign bit) and
+    ``quiet_nan`` of the encodings ``n`` on the ``nan`` lanes (the quiet bit set), as a
+    Float of ``shape``."""
+    w = y.dtype.type
+    y ^= s & w(_SIGN_BIT)
+    np.copyto(y, n | w(_QUIET_BIT), where=nan)
+    return ff.Float(y.reshape(shape), ff.FLOAT32)
+
+
 _Q30 = FixedFormat(32, 30)                   # Mn/Md in (1/2, 2)
 _INT27 = FixedFormat(27, 0)                  # significand sums and differences (< 3 2^24)
+_SIG27 = FixedFormat(27, 24)                 # the same integers as division operands
 _D_FMT = FixedFormat(16, 0)                  # frexp's exponent difference
+_ATAN2_STAGES = (32, 16, 8, 4, 2, 1)         # the log shifter of q 2^d
 
 
 def _atan2_exact(y, x, ay, ax, swap, num, den):
@@ -125,7 +286,10 @@ def _atan2_exact(y, x, ay, ax, swap, num, den):
     precision: r >= 0.46 or r = A of piece B), except for K = 0, g = +1, piece A, where
     r = A = (q (1 + Q)) 2^d keeps q's relative precision (tiny quotients too): one
     conversion, one ldexp by d there (0 elsewhere).  Zeros, infinities: A = 0, or pi/4 for
-    two infinities; NaN in, quiet NaN out."""
+    two infinities; NaN in, quiet NaN out.  Where ``word_level()`` allows it,
+    ``_atan2_exact_words`` gives the same bits."""
+    if word_level():
+        return _atan2_exact_words(y, x, ay, ax, swap, num, den)
     (mn, en), (md, ed) = ff.frexp(num), ff.frexp(den)
     Mn = ff.add(ff.cast(bits_as_fixed(mn), _LOW23), 1 << 23, out=_INT27)
     Md = ff.add(ff.cast(bits_as_fixed(md), _LOW23), 1 << 23, out=_INT27)
@@ -135,10 +299,9 @@ def _atan2_exact(y, x, ay, ax, swap, num, den):
     md2 = where(same, Md, ff.shift(Md, 1, left=True))           # Md 2^-d on B lanes
     N = where(near, ff.sub(Mn, md2, out=_INT27), Mn)
     D = where(near, ff.add(Mn, md2, out=_INT27), Md)
-    q = ff.div(Fixed.from_raw(N.raw, FixedFormat(27, 24)), Fixed.from_raw(D.raw, FixedFormat(27, 24)),
-               out=_Q30)
+    q = ff.div(Fixed.from_raw(N.raw, _SIG27), Fixed.from_raw(D.raw, _SIG27), out=_Q30)
     nd = ff.cast(ff.minimum(ff.neg(d, out=_D_FMT), 40), _E8)    # -d, clamped
-    qa = ff.cast(shift_right_by(q, nd, stages=(32, 16, 8, 4, 2, 1)), _T_FMT)   # q 2^d < 1/2
+    qa = ff.cast(shift_right_by(q, nd, stages=_ATAN2_STAGES), _T_FMT)   # q 2^d < 1/2
     nb = bits_as_fixed(num)
     zero = ff.flag_or(nb == 0, ff.flag_and(nb < 0x7F800000, bits_as_fixed(den) == 0x7F800000))
     both_inf = ff.flag_and(nb == 0x7F800000, bits_as_fixed(den) == 0x7F800000)
@@ -159,6 +322,88 @@ def _atan2_exact(y, x, ay, ax, swap, num, den):
     nan_y = bits_as_fixed(ay) > 0x7F800000
     nan = ff.flag_or(nan_y, bits_as_fixed(ax) > 0x7F800000)
     return where(nan, quiet_nan(where(nan_y, y, x)), out)
+
+
+def _atan2_exact_words(y, x, ay, ax, swap, num, den):
+    """``_atan2_exact``'s operations with their integer part on int64 words (the same bits):
+    the significands, d, the pieces, the division, the shift, t, A, the octant and v as
+    words; frexp, the kernel (``FK.one_plus_ratio``), the conversion and the ldexp as the
+    operations."""
+    shape = np.broadcast_shapes(y.shape, x.shape, swap.shape)
+    y, x, ay, ax, num, den = _flat(shape, y, x, ay, ax, num, den)
+    swap = np.broadcast_to(swap, shape).reshape(-1)
+    (mn, en), (md, ed) = ff.frexp(num), ff.frexp(den)
+    Mn = mn.bits.astype(_I64)                                 # cast to 23 bits (the low ones)
+    Mn &= _I64(_FRAC_MASK)                                    # + 2^23 (< 2^24: no wrap)
+    Mn |= _I64(_HIDDEN)
+    Md = md.bits.astype(_I64)
+    Md &= _I64(_FRAC_MASK)
+    Md |= _I64(_HIDDEN)
+    d = _wrap(en.raw - ed.raw, _D_FMT)
+    same = d == 0
+    near = d == -1
+    near &= Mn >= Md
+    near |= same                                              # num/den >= 1/2: piece B
+    md2 = Md << _I64(1)                                       # Md 2^-d on B lanes (< 2^25)
+    md2 -= Md * same
+    D = Mn + md2                                              # |N|, D < 3 2^24: INT27, no
+    md2 *= near                                               # wrap; N = Mn - md2, D = Mn +
+    N = Mn - md2                                              # md2 on B lanes, Mn, Md else
+    D = _pick(near, D, Md)
+    # D >= 2^23 (no x/0); |N/D| < 2 on every lane (B: |Mn - md2| <= Mn + md2; else Mn/Md):
+    # |q| < 2^31, q fits _Q30 (no wrap)
+    q = _trunc_div(N, D, _Q30.exp - _SIG27.exp + _SIG27.exp)
+    # t: q (B lanes) or q >> nd, nd = min(-d, 40) as 8 bits (shift_right_by's floor: a shift
+    # by min(nd, 63)), both cast to 2^-31 (wrapped); 0 for zeros and two infinities
+    nd = _wrap(-d, _D_FMT)
+    np.minimum(nd, 40, out=nd)
+    _wrap(nd, _E8)
+    np.minimum(nd, _log_shift_total(_ATAN2_STAGES), out=nd)
+    nd *= ~near
+    t = q >> nd
+    t <<= _I64(_T_FMT.exp - _Q30.exp)
+    _wrap(t, _T_FMT)
+    nb, db = num.bits, den.bits
+    dinf = db == _INF_BITS
+    zero = nb < _INF_BITS
+    zero &= dinf
+    zero |= nb == 0
+    both_inf = nb == _INF_BITS
+    both_inf &= dinf
+    t *= ~(zero | both_inf)
+    x2 = t * t                                                # |t| <= 2^31: t^2 <= 2^62
+    x2 >>= _I64(2 * _T_FMT.exp - FK.X2_FMT.exp)
+    _wrap(x2, FK.X2_FMT)
+    onep = FK.one_plus_ratio("atan_r", _trusted(x2, FK.X2_FMT)).raw
+    # A = off + t (1 + Q) at 2^-59: |t onep| <= 2^62, at 2^-59 <= 2^60, plus pi/4: below
+    # 2^61, A fits R_FMT (no wrap), and so does -A
+    A = t * onep
+    A >>= _I64(_T_FMT.exp + FK.ONEQ_FMT.exp - FK.R_FMT.exp)
+    piece_b = near & ~zero
+    piece_b |= both_inf
+    A += piece_b * _I64(int(_PIO4_R.raw))
+    xneg = x.bits >= _SIGN_BIT
+    m = -(swap ^ xneg).astype(_I64)                           # all ones where g = -1
+    A ^= m
+    A -= m
+    A += swap * _I64(int(_PIO2_R.raw))                        # + K: pi/2 (swap), pi (x < 0),
+    A += (xneg & ~swap) * _I64(int(_PI_R.raw))                # 0
+    rel = swap | xneg
+    rel |= near
+    rel |= zero
+    rel |= both_inf
+    rel = ~rel
+    v = q * onep                                              # |q onep| < 2^62
+    v >>= _I64(_Q30.exp + FK.ONEQ_FMT.exp - FK.R_FMT.exp)
+    v = _wrap(_pick(rel, v, A), FK.R_FMT)                     # r's wrap (|K + g A| < 2^62)
+    d *= rel
+    # v >= 0.45 or v = 0 where it is used (r = K + g A, or q (1 + Q) with q > 1/2)
+    out = ff.ldexp(from_fixed(_narrowed_to_odd(v, FK.R_FMT)), _trusted(d, _D_FMT))
+    nan_y = ay.bits > _INF_BITS
+    nan = ax.bits > _INF_BITS
+    nan |= nan_y
+    n = np.where(nan_y, y.bits, x.bits)
+    return _finish_sign_nan(out.bits, y.bits, nan, n, shape)
 
 
 def atan(x, variant: str = "exact") -> ff.Float:
