@@ -84,12 +84,15 @@ def _wrap(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
 
 def _trunc_div(num: np.ndarray, den: np.ndarray, s: int) -> np.ndarray:
     """trunc(num 2^s / den) for int64 words, den > 0 and |num| 2^s < 2^63 (``ff.div``'s
-    quotient toward zero, before its wrap): the magnitude floored, the sign put back."""
+    quotient toward zero, before its wrap): the magnitude floored, the sign put back.  In
+    place: the quotient in num's buffer, den's overwritten."""
     neg = num < 0
-    q = np.abs(num)
+    q = np.abs(num, out=num)
     q <<= _I64(s)
     q //= den
-    np.negative(q, out=q, where=neg)
+    sign = np.negative(neg, out=den, dtype=_I64)             # all ones where negative
+    q ^= sign
+    q -= sign
     return q
 
 
@@ -104,6 +107,14 @@ def _pick(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a -= b
     a *= c
     a += b
+    return a
+
+
+def _pick_bits(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``where(c, a, b)`` for unsigned words, as b ^ c (a ^ b).  Overwrites ``a``."""
+    a ^= b
+    a *= c
+    a ^= b
     return a
 
 
@@ -192,61 +203,67 @@ def _atan_exact(x):
 def _atan_exact_words(x):
     """``_atan_exact``'s operations with their integer part on int64 words (the same bits):
     the pieces' flags, a, num, den, the division, the shift and t as words; the kernel
-    (``FK.one_plus_ratio``), the conversions and the binary32 head as the operations."""
+    (``FK.one_plus_ratio``), the conversions and the binary32 head as the operations.
+    Four int64 buffers carry the program (``w`` holds X, then Ma 2^8, then den, ...): a
+    fresh 2^16-lane array costs this machine several passes in page faults."""
     shape = x.shape
     (x,) = _flat(shape, x)
     ax = abs(x)
-    X = ax.bits.astype(_I64)                                  # bits_as_fixed(ax)
-    mid = X >= _SPLIT_HI16[0] << 16                           # hi16 >= v: the low halves are 0
-    big = X >= _SPLIT_HI16[1] << 16
-    be = X >> _I64(23)                                        # biased exponent (< 256)
-    M = X & _I64(_FRAC_MASK)
-    M |= _I64(_HIDDEN)
+    w = ax.bits.astype(_I64)                                  # X = bits_as_fixed(ax)
+    mid = w >= _SPLIT_HI16[0] << 16                           # hi16 >= v: the low halves are 0
+    big = w >= _SPLIT_HI16[1] << 16
+    small = ~mid
+    kept = w < (_BIAS + 32) << 23                             # not far: be - 127 < 32
+    nan = w > _INF_BITS
+    e = w >> _I64(23)                                         # 127 - be (be < 256)
+    np.subtract(_I64(_BIAS), e, out=e)
+    w &= _I64(_FRAC_MASK)                                     # Ma = M + 2^23, 2^8 Ma
+    w |= _I64(_HIDDEN)
+    w <<= _I64(_A_FMT.exp - 23)
     # a = to_fixed(ax) on the lanes that use it (a < 2, be <= 127; rounding "zero" = floor
-    # for a >= 0): M 2^(be - 150 + 31) = (M 2^8) 2^-(127 - be) (subnormals: 0 either way)
-    sh = _I64(_BIAS) - be
-    np.clip(sh, 0, 63, out=sh)
-    a = M << _I64(_A_FMT.exp - 23)
-    a >>= sh
+    # for a >= 0): Ma 2^(be - 150 + 31) = (2^8 Ma) 2^-(127 - be) (subnormals: 0 either way)
+    a = np.clip(e, 0, 63)
+    np.right_shift(w, a, out=a)
     one = _I64(int(_ONE_NUM.raw))
-    h = a >> _I64(_A_FMT.exp - _NUM_FMT.exp)                  # a at 2^-30: floor
-    h *= X < _SPLIT_HI16[1] << 16                             # 0 on the a >= 2 lanes: there
-    num = h - one                                             # num = -1 (a - 1 elsewhere,
-    h += one                                                  # in [-2^30, 2^30)), den = 1 +
-    M <<= _I64(_DEN_FMT.exp - 23)                             # (Ma 2^-23 - 1) (a + 1 else,
-    M -= one                                                  # < 3 2^30; Ma 2^-23 < 2): no
-    M *= big                                                  # wrap
-    den = h
-    den += M
+    num = a >> _I64(_A_FMT.exp - _NUM_FMT.exp)                # a at 2^-30: floor
+    num *= ~big                                               # 0 on the a >= 2 lanes: there
+    num -= one                                                # num = -1 (a - 1 elsewhere, in
+    den = w                                                   # [-2^30, 2^30)) and den =
+    den >>= _I64(_A_FMT.exp - _DEN_FMT.exp)                   # Ma 2^-23 (< 2 at 2^-30, else
+    den -= one                                                # a + 1 < 3 2^30): no wrap
+    den *= big
+    den += num
+    den += 2 * one
     # den >= 2^30 (no x/0); |num| <= den: |q| <= 2^31 at 2^-31, and q = 2^31 needs num = den
     # > 0, which no lane has (num < den): q fits _T_FMT, no wrap
     q = _trunc_div(num, den, _T_FMT.exp - _NUM_FMT.exp + _DEN_FMT.exp)
     # t: q >> (be - 127) on the a >= 2 lanes (be - 127 in 1..128, shift_right_by's floor;
     # 0 from be - 127 >= 32 on: the far lanes), q on 1/2 <= a < 2 (shift 0: be <= 127),
     # a (< 2^30: the cast keeps it) below
-    be -= _I64(_BIAS)
-    np.clip(be, 0, 31, out=be)
+    np.negative(e, out=e)
+    np.clip(e, 0, 31, out=e)
     t = q
-    t >>= be
-    t *= X < (_BIAS + 32) << 23
-    t = _pick(mid, t, a)
-    x2 = t * t                                                # |t| <= 2^31: t^2 <= 2^62
+    t >>= e
+    t *= kept
+    t = _pick(small, a, t)
+    x2 = np.multiply(t, t, out=e)                             # |t| <= 2^31: t^2 <= 2^62
     x2 >>= _I64(2 * _T_FMT.exp - FK.X2_FMT.exp)
     _wrap(x2, FK.X2_FMT)
     onep = FK.one_plus_ratio("atan_r", _trusted(x2, FK.X2_FMT)).raw
     # off + t (1 + Q) at 2^-60: the product's wrap and the sum's are one wrap of the exact
     # sum (|t onep| <= 2^62: the floored product and off stay below 2^62 in int64)
-    r = t * onep
+    r = np.multiply(t, onep, out=w)
     r >>= _I64(_T_FMT.exp + FK.ONEQ_FMT.exp - FK.U_FMT.exp)
-    r += mid * _I64(int(_PIO4_U.raw))                         # off: pi/4 on 1/2 <= a < 2,
-    r += big * _I64(int(_PIO2_U.raw) - int(_PIO4_U.raw))      # pi/2 on a >= 2
+    off = np.multiply(mid, _I64(int(_PIO4_U.raw)), out=e)     # off: pi/4 on 1/2 <= a < 2,
+    r += off                                                  # pi/2 on a >= 2
+    r += np.multiply(big, _I64(int(_PIO2_U.raw) - int(_PIO4_U.raw)), out=off)
     _wrap(r, FK.U_FMT)
     rf = from_fixed(_narrowed_to_odd(r, FK.U_FMT))            # r >= 0.45 where it is used
-    qr = onep - _I64(int(FK.ONE_Q.raw))                       # exact at 2^-30, then at 2^-31
+    qr = np.subtract(onep, _I64(int(FK.ONE_Q.raw)), out=t)    # exact at 2^-30, then 2^-31
     qr <<= _I64(FK.Q_FMT.exp - FK.ONEQ_FMT.exp)
     qf = from_fixed(_trusted(_wrap(qr, FK.Q_FMT), FK.Q_FMT))
-    y = np.where(mid, rf.bits, (ax + ax * qf).bits)
-    return _finish_sign_nan(y, x.bits, X > _INF_BITS, x.bits, shape)
+    y = _pick_bits(small, (ax + ax * qf).bits, rf.bits)
+    return _finish_sign_nan(y, x.bits, ((nan, x.bits),), shape)
 
 
 def _flat(shape, *xs) -> list:
@@ -255,15 +272,15 @@ def _flat(shape, *xs) -> list:
     return [ff.Float(np.broadcast_to(x.bits, shape).reshape(-1), x.fmt) for x in xs]
 
 
-def _finish_sign_nan(y: np.ndarray, s: np.ndarray, nan: np.ndarray, n: np.ndarray,
-                     shape) -> ff.Float:
+def _finish_sign_nan(y: np.ndarray, s: np.ndarray, nans, shape) -> ff.Float:
     """The binary32 encodings ``y`` (in place) with the sign bit of the encodings ``s``
-    applied (``where(signbit(s), -y, y)``: a negation flips the sign bit) and
-    ``quiet_nan`` of the encodings ``n`` on the ``nan`` lanes (the quiet bit set), as a
-    Float of ``shape``."""
+    applied (``where(signbit(s), -y, y)``: a negation flips the sign bit), then for each
+    (lanes, encodings n) of ``nans`` in turn ``quiet_nan(n)`` on those lanes (the quiet bit
+    set), as a Float of ``shape``."""
     w = y.dtype.type
     y ^= s & w(_SIGN_BIT)
-    np.copyto(y, n | w(_QUIET_BIT), where=nan)
+    for lanes, n in nans:
+        np.copyto(y, n | w(_QUIET_BIT), where=lanes)
     return ff.Float(y.reshape(shape), ff.FLOAT32)
 
 
@@ -327,8 +344,10 @@ def _atan2_exact(y, x, ay, ax, swap, num, den):
 def _atan2_exact_words(y, x, ay, ax, swap, num, den):
     """``_atan2_exact``'s operations with their integer part on int64 words (the same bits):
     the significands, d, the pieces, the division, the shift, t, A, the octant and v as
-    words; frexp, the kernel (``FK.one_plus_ratio``), the conversion and the ldexp as the
-    operations."""
+    words; frexp, the kernel (``FK.one_plus_ratio``) and the conversion as the operations;
+    the ldexp by d as an exponent add where its input and result are normal (exact: the
+    same binary32 in every mode), ``ff.ldexp`` on the other lanes.  Five int64 buffers
+    carry the program (fresh arrays cost page faults: ``_atan_exact_words``)."""
     shape = np.broadcast_shapes(y.shape, x.shape, swap.shape)
     y, x, ay, ax, num, den = _flat(shape, y, x, ay, ax, num, den)
     swap = np.broadcast_to(swap, shape).reshape(-1)
@@ -339,28 +358,29 @@ def _atan2_exact_words(y, x, ay, ax, swap, num, den):
     Md = md.bits.astype(_I64)
     Md &= _I64(_FRAC_MASK)
     Md |= _I64(_HIDDEN)
-    d = _wrap(en.raw - ed.raw, _D_FMT)
+    d = en.raw.astype(_I64)
+    d -= ed.raw
+    _wrap(d, _D_FMT)
     same = d == 0
     near = d == -1
     near &= Mn >= Md
     near |= same                                              # num/den >= 1/2: piece B
-    md2 = Md << _I64(1)                                       # Md 2^-d on B lanes (< 2^25)
-    md2 -= Md * same
-    D = Mn + md2                                              # |N|, D < 3 2^24: INT27, no
-    md2 *= near                                               # wrap; N = Mn - md2, D = Mn +
-    N = Mn - md2                                              # md2 on B lanes, Mn, Md else
-    D = _pick(near, D, Md)
+    md2 = np.left_shift(Md, ~same)                            # Md 2^-d on B lanes (< 2^25)
+    md2 *= near
+    D = _pick(near, np.add(Mn, md2), Md)                      # N = Mn - md2, D = Mn + md2 on
+    N = Mn                                                    # B lanes, Mn, Md else: |N|,
+    N -= md2                                                  # D < 3 2^24, INT27, no wrap
     # D >= 2^23 (no x/0); |N/D| < 2 on every lane (B: |Mn - md2| <= Mn + md2; else Mn/Md):
     # |q| < 2^31, q fits _Q30 (no wrap)
     q = _trunc_div(N, D, _Q30.exp - _SIG27.exp + _SIG27.exp)
     # t: q (B lanes) or q >> nd, nd = min(-d, 40) as 8 bits (shift_right_by's floor: a shift
     # by min(nd, 63)), both cast to 2^-31 (wrapped); 0 for zeros and two infinities
-    nd = _wrap(-d, _D_FMT)
+    nd = _wrap(np.negative(d, out=md2), _D_FMT)
     np.minimum(nd, 40, out=nd)
     _wrap(nd, _E8)
     np.minimum(nd, _log_shift_total(_ATAN2_STAGES), out=nd)
     nd *= ~near
-    t = q >> nd
+    t = np.right_shift(q, nd, out=Md)
     t <<= _I64(_T_FMT.exp - _Q30.exp)
     _wrap(t, _T_FMT)
     nb, db = num.bits, den.bits
@@ -371,39 +391,56 @@ def _atan2_exact_words(y, x, ay, ax, swap, num, den):
     both_inf = nb == _INF_BITS
     both_inf &= dinf
     t *= ~(zero | both_inf)
-    x2 = t * t                                                # |t| <= 2^31: t^2 <= 2^62
+    x2 = np.multiply(t, t, out=nd)                            # |t| <= 2^31: t^2 <= 2^62
     x2 >>= _I64(2 * _T_FMT.exp - FK.X2_FMT.exp)
     _wrap(x2, FK.X2_FMT)
     onep = FK.one_plus_ratio("atan_r", _trusted(x2, FK.X2_FMT)).raw
     # A = off + t (1 + Q) at 2^-59: |t onep| <= 2^62, at 2^-59 <= 2^60, plus pi/4: below
     # 2^61, A fits R_FMT (no wrap), and so does -A
-    A = t * onep
+    A = np.multiply(t, onep, out=D)
     A >>= _I64(_T_FMT.exp + FK.ONEQ_FMT.exp - FK.R_FMT.exp)
     piece_b = near & ~zero
     piece_b |= both_inf
-    A += piece_b * _I64(int(_PIO4_R.raw))
+    tmp = x2
+    A += np.multiply(piece_b, _I64(int(_PIO4_R.raw)), out=tmp)
     xneg = x.bits >= _SIGN_BIT
-    m = -(swap ^ xneg).astype(_I64)                           # all ones where g = -1
+    m = np.negative(swap ^ xneg, out=tmp, dtype=_I64)         # all ones where g = -1
     A ^= m
     A -= m
-    A += swap * _I64(int(_PIO2_R.raw))                        # + K: pi/2 (swap), pi (x < 0),
-    A += (xneg & ~swap) * _I64(int(_PI_R.raw))                # 0
+    A += np.multiply(swap, _I64(int(_PIO2_R.raw)), out=tmp)   # + K: pi/2 (swap), pi (x < 0),
+    A += np.multiply(xneg & ~swap, _I64(int(_PI_R.raw)), out=tmp)   # 0
     rel = swap | xneg
     rel |= near
     rel |= zero
     rel |= both_inf
     rel = ~rel
-    v = q * onep                                              # |q onep| < 2^62
+    v = np.multiply(q, onep, out=q)                           # |q onep| < 2^62
     v >>= _I64(_Q30.exp + FK.ONEQ_FMT.exp - FK.R_FMT.exp)
     v = _wrap(_pick(rel, v, A), FK.R_FMT)                     # r's wrap (|K + g A| < 2^62)
     d *= rel
     # v >= 0.45 or v = 0 where it is used (r = K + g A, or q (1 + Q) with q > 1/2)
-    out = ff.ldexp(from_fixed(_narrowed_to_odd(v, FK.R_FMT)), _trusted(d, _D_FMT))
-    nan_y = ay.bits > _INF_BITS
-    nan = ax.bits > _INF_BITS
-    nan |= nan_y
-    n = np.where(nan_y, y.bits, x.bits)
-    return _finish_sign_nan(out.bits, y.bits, nan, n, shape)
+    f = from_fixed(_narrowed_to_odd(v, FK.R_FMT)).bits
+    out = _ldexp_words(f, d, tmp, A)
+    return _finish_sign_nan(out, y.bits, ((ax.bits > _INF_BITS, x.bits),
+                                          (ay.bits > _INF_BITS, y.bits)), shape)
+
+
+def _ldexp_words(f: np.ndarray, n: np.ndarray, e: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """The encodings of ``ff.ldexp`` of the finite binary32 encodings ``f`` by the int64
+    ``n`` (``_D_FMT`` values): where f and f 2^n are normal, f 2^n is exact -- the same in
+    every mode and with flush-to-zero -- and its encoding is f's with n added to the
+    exponent field; ``ff.ldexp`` itself on the other lanes.  ``e``, ``w``: int64 scratch."""
+    e = np.right_shift(f, f.dtype.type(23), out=e)            # sign and exponent field
+    e += n
+    slow = e < 1
+    slow |= e > (_INF_BITS >> 23) - 1                        # (254: the largest normal)
+    slow |= f < 1 << 23                                       # f zero (or subnormal)
+    w = np.left_shift(n, _I64(23), out=w)
+    w += f
+    i = np.flatnonzero(slow)
+    if i.size:
+        w[i] = ff.ldexp(ff.Float(f[i], ff.FLOAT32), _trusted(n[i], _D_FMT)).bits
+    return w.astype(f.dtype)
 
 
 def atan(x, variant: str = "exact") -> ff.Float:
