@@ -20,7 +20,10 @@ fast variants: binary32: the fast atan kernel (on [-1, 1]) at x or 1/x, resp. at
 x*x and Horner multiplies flushing to zero (``ftz="horner"``: the same bits by
 ``mathlib.polynomial.check_ftz_horner``).
 
-Every path is computed and selected per lane (cycles independent of the data).
+Every path is computed and selected per lane (cycles independent of the data).  On the fast
+engine, where ``mathlib.word_level.word_level()`` allows it, the exact variants' integer parts
+run as word-level twins (``_atan_exact_words``, ``_atan2_exact_words``: the same bits on int64
+words; tests/mathlib/test_word_level_arctan.py compares them with the operations).
 Special values as C's libm: NaN -> NaN (quieted); atan(+-0) = +-0, atan(+-inf) = +-pi/2;
 atan2 per C99 F.9.1.4 (signed zeros, infinities).  Stated domain: every binary32.
 """
@@ -39,6 +42,15 @@ from .word_level import word_level
 
 __all__ = ["atan", "atan2", "shift_right_by"]
 
+_SIGN_BIT = 1 << 31                          # binary32 encodings (sign, exponent, quiet bit)
+_INF_BITS = 0x7F800000
+_QUIET_BIT = 1 << 22
+_FRAC_BITS = 23
+_FRAC_MASK = (1 << _FRAC_BITS) - 1
+_HIDDEN = 1 << _FRAC_BITS
+_BIAS = 127
+_I64 = np.int64
+
 _PIO2_HI = const(np.float32(np.pi / 2))       # RN32 of pi/2 and pi (float64 values: exact
 _PI_HI = const(np.float32(np.pi))             # to 2^-53, far below binary32's rounding)
 _ZERO, _ONE = const(0.0), const(1.0)
@@ -53,7 +65,7 @@ _ONE_NUM = Fixed.from_raw(np.array(1 << 30), _NUM_FMT)
 _MINUS_ONE_NUM = Fixed.from_raw(np.array(-(1 << 30)), _NUM_FMT)
 _E8 = FixedFormat(8, 0, False)
 _M24 = FixedFormat(24, 0, False)
-_LOW23 = FixedFormat(23, 0, False)
+_LOW23 = FixedFormat(_FRAC_BITS, 0, False)
 _PIO4_U = fixed_pi(1, 4, FK.U_FMT)
 _PIO2_U = fixed_pi(1, 2, FK.U_FMT)
 _ZERO_U = Fixed.from_raw(np.array(0), FK.U_FMT)
@@ -61,13 +73,6 @@ _ZERO_R = Fixed.from_raw(np.array(0), FK.R_FMT)
 _PIO4_R = fixed_pi(1, 4, FK.R_FMT)
 _PIO2_R = fixed_pi(1, 2, FK.R_FMT)
 _PI_R = fixed_pi(1, 1, FK.R_FMT)
-_I64 = np.int64
-_SIGN_BIT = 1 << 31                          # binary32 encodings (sign, exponent, quiet bit)
-_INF_BITS = 0x7F800000
-_QUIET_BIT = 1 << 22
-_FRAC_MASK = (1 << 23) - 1
-_HIDDEN = 1 << 23
-_BIAS = 127
 
 
 def _wrap(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
@@ -122,8 +127,8 @@ _F64_BITS = 53                               # from_fixed's exact float64 path: 
 
 
 def _narrowed_to_odd(r: np.ndarray, fmt: FixedFormat) -> Fixed:
-    """Words ``r`` of ``fmt`` (wider than 53 bits) truncated to 53 bits with the dropped
-    bits ORed into the last kept one (round to odd at 2^-(exp - drop)), in place.  Where
+    """Words ``r`` of ``fmt`` (wider than 53 bits) floored to 53 bits with the dropped bits
+    ORed into the last kept one (round to odd at 2^-(exp - drop), either sign), in place.  Where
     |r| >= 2^(size - 28) the result keeps >= 26 significant bits, and rounding it to
     binary32 in any mode gives the rounding of r itself (Boldo & Melquiond 2008, as
     ``fixedfloat.float_convert`` uses it): ``from_fixed`` of it has r's bits, by its exact
@@ -139,7 +144,8 @@ def _narrowed_to_odd(r: np.ndarray, fmt: FixedFormat) -> Fixed:
 def _log_shift_total(stages) -> int | None:
     """sum(stages) when ``stages`` are the descending powers of two 2^j, ..., 2, 1: then
     ``shift_right_by``'s stages shift by min(n, sum) in all (n < 2^(j+1): its binary digits;
-    larger n: every stage fires, n - 2^(j+1) + 2^i >= 2^i left at stage 2^i); else None."""
+    larger n: every stage fires, n - (2^(j+1) - 2^(i+1)) >= 2^(i+1) is left at stage 2^i);
+    else None."""
     j = len(stages) - 1
     return sum(stages) if tuple(stages) == tuple(1 << i for i in range(j, -1, -1)) else None
 
@@ -182,11 +188,11 @@ def _atan_exact(x):
     hi16 = ff.cast(ff.shift(X, 16, left=False), _U16)
     mid, big = (hi16 >= v for v in _SPLIT_HI16)
     a = to_fixed(ax, _A_FMT, overflow="saturate")              # exact for 2^-7 <= a < 2
-    ma = ff.add(ff.cast(X, _LOW23), 1 << 23, out=_M24)          # a's significand (a >= 2)
+    ma = ff.add(ff.cast(X, _LOW23), _HIDDEN, out=_M24)          # a's significand (a >= 2)
     num = where(big, _MINUS_ONE_NUM, ff.sub(a, _ONE_NUM, out=_NUM_FMT))
     den = where(big, Fixed.from_raw(ma.raw << 7, _DEN_FMT), ff.add(a, _ONE_NUM, out=_DEN_FMT))
     q = ff.div(num, den, out=_T_FMT)
-    be = ff.cast(ff.shift(X, 23, left=False), _E8)
+    be = ff.cast(ff.shift(X, _FRAC_BITS, left=False), _E8)
     n = ff.sub(be, 127, out=_E8)                               # 1..128 on the a >= 2 lanes
     far = n >= 32
     t2 = where(far, Fixed.from_raw(np.array(0), _T_FMT), shift_right_by(q, n))
@@ -197,7 +203,7 @@ def _atan_exact(x):
     qf = from_fixed(ff.sub(onep, FK.ONE_Q, out=FK.Q_FMT))
     y = where(mid, r, ax + ax * qf)                           # IEEE: subnormal a stays a
     y = where(signbit(x), -y, y)
-    return where(X <= 0x7F800000, y, quiet_nan(x))
+    return where(X <= _INF_BITS, y, quiet_nan(x))
 
 
 def _atan_exact_words(x):
@@ -213,13 +219,13 @@ def _atan_exact_words(x):
     mid = w >= _SPLIT_HI16[0] << 16                           # hi16 >= v: the low halves are 0
     big = w >= _SPLIT_HI16[1] << 16
     small = ~mid
-    kept = w < (_BIAS + 32) << 23                             # not far: be - 127 < 32
+    kept = w < (_BIAS + 32) << _FRAC_BITS                     # not far: be - 127 < 32
     nan = w > _INF_BITS
-    e = w >> _I64(23)                                         # 127 - be (be < 256)
+    e = w >> _I64(_FRAC_BITS)                                 # 127 - be (be < 256)
     np.subtract(_I64(_BIAS), e, out=e)
     w &= _I64(_FRAC_MASK)                                     # Ma = M + 2^23, 2^8 Ma
     w |= _I64(_HIDDEN)
-    w <<= _I64(_A_FMT.exp - 23)
+    w <<= _I64(_A_FMT.exp - _FRAC_BITS)
     # a = to_fixed(ax) on the lanes that use it (a < 2, be <= 127; rounding "zero" = floor
     # for a >= 0): Ma 2^(be - 150 + 31) = (2^8 Ma) 2^-(127 - be) (subnormals: 0 either way)
     a = np.clip(e, 0, 63)
@@ -246,14 +252,9 @@ def _atan_exact_words(x):
     t >>= e
     t *= kept
     t = _pick(small, a, t)
-    x2 = np.multiply(t, t, out=e)                             # |t| <= 2^31: t^2 <= 2^62
-    x2 >>= _I64(2 * _T_FMT.exp - FK.X2_FMT.exp)
-    _wrap(x2, FK.X2_FMT)
-    onep = FK.one_plus_ratio("atan_r", _trusted(x2, FK.X2_FMT)).raw
     # off + t (1 + Q) at 2^-60: the product's wrap and the sum's are one wrap of the exact
     # sum (|t onep| <= 2^62: the floored product and off stay below 2^62 in int64)
-    r = np.multiply(t, onep, out=w)
-    r >>= _I64(_T_FMT.exp + FK.ONEQ_FMT.exp - FK.U_FMT.exp)
+    onep, r = _times_one_plus_q(t, e, w, FK.U_FMT)
     off = np.multiply(mid, _I64(int(_PIO4_U.raw)), out=e)     # off: pi/4 on 1/2 <= a < 2,
     r += off                                                  # pi/2 on a >= 2
     r += np.multiply(big, _I64(int(_PIO2_U.raw) - int(_PIO4_U.raw)), out=off)
@@ -264,6 +265,20 @@ def _atan_exact_words(x):
     qf = from_fixed(_trusted(_wrap(qr, FK.Q_FMT), FK.Q_FMT))
     y = _pick_bits(small, (ax + ax * qf).bits, rf.bits)
     return _finish_sign_nan(y, x.bits, ((nan, x.bits),), shape)
+
+
+def _times_one_plus_q(t: np.ndarray, scratch: np.ndarray, out: np.ndarray,
+                      fmt: FixedFormat) -> tuple:
+    """(1 + Q(t^2) raw, t (1 + Q) at 2^-fmt.exp floored, in ``out``) for words t of _T_FMT:
+    ``ff.mul(t, t, out=FK.X2_FMT)`` (floored, wrapped), ``FK.one_plus_ratio`` of it, and
+    the product's floor (its wrap into ``fmt`` is the caller's)."""
+    x2 = np.multiply(t, t, out=scratch)                       # |t| <= 2^31: t^2 <= 2^62
+    x2 >>= _I64(2 * _T_FMT.exp - FK.X2_FMT.exp)
+    _wrap(x2, FK.X2_FMT)
+    onep = FK.one_plus_ratio("atan_r", _trusted(x2, FK.X2_FMT)).raw
+    p = np.multiply(t, onep, out=out)
+    p >>= _I64(_T_FMT.exp + FK.ONEQ_FMT.exp - fmt.exp)
+    return onep, p
 
 
 def _flat(shape, *xs) -> list:
@@ -289,6 +304,7 @@ _INT27 = FixedFormat(27, 0)                  # significand sums and differences 
 _SIG27 = FixedFormat(27, 24)                 # the same integers as division operands
 _D_FMT = FixedFormat(16, 0)                  # frexp's exponent difference
 _ATAN2_STAGES = (32, 16, 8, 4, 2, 1)         # the log shifter of q 2^d
+_ND_CLAMP = 40                               # -d beyond: q 2^d < 2^-39, t = 0 anyway
 
 
 def _atan2_exact(y, x, ay, ax, swap, num, den):
@@ -308,8 +324,8 @@ def _atan2_exact(y, x, ay, ax, swap, num, den):
     if word_level():
         return _atan2_exact_words(y, x, ay, ax, swap, num, den)
     (mn, en), (md, ed) = ff.frexp(num), ff.frexp(den)
-    Mn = ff.add(ff.cast(bits_as_fixed(mn), _LOW23), 1 << 23, out=_INT27)
-    Md = ff.add(ff.cast(bits_as_fixed(md), _LOW23), 1 << 23, out=_INT27)
+    Mn = ff.add(ff.cast(bits_as_fixed(mn), _LOW23), _HIDDEN, out=_INT27)
+    Md = ff.add(ff.cast(bits_as_fixed(md), _LOW23), _HIDDEN, out=_INT27)
     d = ff.sub(en, ed, out=_D_FMT)                              # <= 0 (0 for zeros, infs)
     same = d == 0
     near = ff.flag_or(same, ff.flag_and(d == -1, Mn >= Md))     # num/den >= 1/2: piece B
@@ -317,11 +333,11 @@ def _atan2_exact(y, x, ay, ax, swap, num, den):
     N = where(near, ff.sub(Mn, md2, out=_INT27), Mn)
     D = where(near, ff.add(Mn, md2, out=_INT27), Md)
     q = ff.div(Fixed.from_raw(N.raw, _SIG27), Fixed.from_raw(D.raw, _SIG27), out=_Q30)
-    nd = ff.cast(ff.minimum(ff.neg(d, out=_D_FMT), 40), _E8)    # -d, clamped
+    nd = ff.cast(ff.minimum(ff.neg(d, out=_D_FMT), _ND_CLAMP), _E8)    # -d, clamped
     qa = ff.cast(shift_right_by(q, nd, stages=_ATAN2_STAGES), _T_FMT)   # q 2^d < 1/2
     nb = bits_as_fixed(num)
-    zero = ff.flag_or(nb == 0, ff.flag_and(nb < 0x7F800000, bits_as_fixed(den) == 0x7F800000))
-    both_inf = ff.flag_and(nb == 0x7F800000, bits_as_fixed(den) == 0x7F800000)
+    zero = ff.flag_or(nb == 0, ff.flag_and(nb < _INF_BITS, bits_as_fixed(den) == _INF_BITS))
+    both_inf = ff.flag_and(nb == _INF_BITS, bits_as_fixed(den) == _INF_BITS)
     t0 = Fixed.from_raw(np.array(0), _T_FMT)
     t = where(ff.flag_or(zero, both_inf), t0, where(near, ff.cast(q, _T_FMT), qa))
     onep = FK.one_plus_ratio("atan_r", ff.mul(t, t, out=FK.X2_FMT))
@@ -336,8 +352,8 @@ def _atan2_exact(y, x, ay, ax, swap, num, den):
     v = where(rel, ff.mul(q, onep, out=FK.R_FMT), r)
     out = ff.ldexp(from_fixed(v), where(rel, d, Fixed.from_raw(np.array(0), _D_FMT)))
     out = where(signbit(y), -out, out)
-    nan_y = bits_as_fixed(ay) > 0x7F800000
-    nan = ff.flag_or(nan_y, bits_as_fixed(ax) > 0x7F800000)
+    nan_y = bits_as_fixed(ay) > _INF_BITS
+    nan = ff.flag_or(nan_y, bits_as_fixed(ax) > _INF_BITS)
     return where(nan, quiet_nan(where(nan_y, y, x)), out)
 
 
@@ -376,7 +392,7 @@ def _atan2_exact_words(y, x, ay, ax, swap, num, den):
     # t: q (B lanes) or q >> nd, nd = min(-d, 40) as 8 bits (shift_right_by's floor: a shift
     # by min(nd, 63)), both cast to 2^-31 (wrapped); 0 for zeros and two infinities
     nd = _wrap(np.negative(d, out=md2), _D_FMT)
-    np.minimum(nd, 40, out=nd)
+    np.minimum(nd, _ND_CLAMP, out=nd)
     _wrap(nd, _E8)
     np.minimum(nd, _log_shift_total(_ATAN2_STAGES), out=nd)
     nd *= ~near
@@ -391,17 +407,12 @@ def _atan2_exact_words(y, x, ay, ax, swap, num, den):
     both_inf = nb == _INF_BITS
     both_inf &= dinf
     t *= ~(zero | both_inf)
-    x2 = np.multiply(t, t, out=nd)                            # |t| <= 2^31: t^2 <= 2^62
-    x2 >>= _I64(2 * _T_FMT.exp - FK.X2_FMT.exp)
-    _wrap(x2, FK.X2_FMT)
-    onep = FK.one_plus_ratio("atan_r", _trusted(x2, FK.X2_FMT)).raw
     # A = off + t (1 + Q) at 2^-59: |t onep| <= 2^62, at 2^-59 <= 2^60, plus pi/4: below
     # 2^61, A fits R_FMT (no wrap), and so does -A
-    A = np.multiply(t, onep, out=D)
-    A >>= _I64(_T_FMT.exp + FK.ONEQ_FMT.exp - FK.R_FMT.exp)
+    onep, A = _times_one_plus_q(t, nd, D, FK.R_FMT)
     piece_b = near & ~zero
     piece_b |= both_inf
-    tmp = x2
+    tmp = nd
     A += np.multiply(piece_b, _I64(int(_PIO4_R.raw)), out=tmp)
     xneg = x.bits >= _SIGN_BIT
     m = np.negative(swap ^ xneg, out=tmp, dtype=_I64)         # all ones where g = -1
@@ -430,12 +441,12 @@ def _ldexp_words(f: np.ndarray, n: np.ndarray, e: np.ndarray, w: np.ndarray) -> 
     ``n`` (``_D_FMT`` values): where f and f 2^n are normal, f 2^n is exact -- the same in
     every mode and with flush-to-zero -- and its encoding is f's with n added to the
     exponent field; ``ff.ldexp`` itself on the other lanes.  ``e``, ``w``: int64 scratch."""
-    e = np.right_shift(f, f.dtype.type(23), out=e)            # sign and exponent field
+    e = np.right_shift(f, f.dtype.type(_FRAC_BITS), out=e)    # sign and exponent field
     e += n
     slow = e < 1
-    slow |= e > (_INF_BITS >> 23) - 1                        # (254: the largest normal)
-    slow |= f < 1 << 23                                       # f zero (or subnormal)
-    w = np.left_shift(n, _I64(23), out=w)
+    slow |= e > (_INF_BITS >> _FRAC_BITS) - 1                 # 254: the largest normal
+    slow |= f < _HIDDEN                                       # f zero (or subnormal)
+    w = np.left_shift(n, _I64(_FRAC_BITS), out=w)
     w += f
     i = np.flatnonzero(slow)
     if i.size:
