@@ -28,6 +28,11 @@ fast variants: u rounded once to binary32 (``reduce_pio2``) and the fast kernels
 sin/cos one merged pass (``polynomial.evaluate_sin_or_cos``), tan's -1/t a plain division.
 Cycles do not depend on the data.  Range tests (|x| <= pi/4, finite, inf, zero, sign, tiny)
 compare the bit pattern as integers, not as floats (same lanes, fewer cycles).
+Where ``word_level.word_level()`` holds (fast engine, nothing counting) the integer parts run
+as word-level twins on numpy words, the same bits: ``_payne_hanek_words``, the whole of
+``reduce_pio2_fixed`` (``_reduce_pio2_fixed_words``: ``_lanes_words``, ``_k_of_words``),
+``_specials_words``, and ``_residuals_words`` in ``_minus_reciprocal``; the binary32
+operations and conversions stay ``fixedfloat`` calls, in their order (rounding modes).
 
 Special values as C's libm: NaN -> NaN (payload quieted), +-inf -> NaN (0xffc00000, invalid),
 sin(+-0) = +-0, tan(+-0) = +-0, cos(+-0) = 1.  Stated domain: every finite binary32
@@ -107,19 +112,6 @@ def _window(be: Fixed) -> list:
             out.append(where(c, v, w[i]))
         w = out
     return w
-
-
-def _k_of(bit0, bit1) -> np.ndarray:
-    """k mod 4 as the uint8 array ``reduce_pio2`` returns: the host's view of the two flags
-    that hold k's bits (no PE work)."""
-    return (bit1.astype(np.uint8) << 1) | bit0.astype(np.uint8)
-
-
-def _bits_of_k(k) -> tuple:
-    """The two flags holding k's bits (bit 0, bit 1): reading them back is no PE work beyond
-    the flag load each ``where`` charges."""
-    k = np.asarray(k)
-    return (k & 1) != 0, (k & 2) != 0
 
 
 U61 = FixedFormat(64, 61, True)        # u = r * pi/2 (mul_format of R62 and PIO2_FMT: capped)
@@ -228,13 +220,43 @@ def _lanes(x: ff.Float):
     return X, be, signbit(x), small, finite, ff.flag_and(finite, ff.flag_not(small))
 
 
+_SIGN, _MAG = 1 << 31, (1 << 31) - 1   # a binary32 encoding's sign bit and the rest
+_INF_BITS = 0x7F800000
+
+
+def _lanes_words(bits: np.ndarray):
+    """``_lanes``'s (X raw as int64, neg, small, wide) from the encodings (uint32), with
+    compares on the 32-bit words (``be`` is not needed: finite = be < 255 is X < 0x7f800000,
+    as X >> 23 = be; wide, PIO4 < X < INF, is one unsigned compare of X - PIO4 - 1)."""
+    b = np.asarray(bits, dtype=np.uint32)
+    X = b & np.uint32(_MAG)                # abs: the sign bit cleared
+    neg = b > np.uint32(_MAG)              # signbit: the top byte >= 0x80
+    small = X <= np.uint32(PIO4_BITS)
+    wide = X - np.uint32(PIO4_BITS + 1)
+    wide = wide < np.uint32(_INF_BITS - PIO4_BITS - 1)
+    return X.astype(np.int64), neg, small, wide
+
+
 def _k_of(q1, q2, neg, wide) -> np.ndarray:
     """k mod 4 (uint8, the host's view of the two flags holding its bits: no PE work) of x
     from |x|'s bits q1, q2: -k mod 4 keeps bit 0 and flips bit 1 where bit 0 is set; lanes
     off the wide path get k = 0."""
+    if word_level():
+        return _k_of_words(q1, q2, neg, wide)
     q2 = ff.flag_xor(q2, ff.flag_and(neg, q1))
     b0, b1 = ff.flag_and(q1, wide), ff.flag_and(q2, wide)
     return (b1.astype(np.uint8) << 1) | b0.astype(np.uint8)
+
+
+def _k_of_words(q1, q2, neg, wide) -> np.ndarray:
+    """``_k_of``'s flag operations on the flags' bytes (0 or 1): bit 1 = q2 ^ (neg & q1),
+    bit 0 = q1, both cleared off the wide lanes (a product with wide's 0 or 1)."""
+    k = np.logical_and(neg, q1)
+    k ^= q2
+    k = k.view(np.uint8) << np.uint8(1)
+    k |= q1.view(np.uint8)
+    k *= wide.view(np.uint8)
+    return k
 
 
 def _bits_of_k(k) -> tuple:
@@ -270,11 +292,45 @@ def reduce_pio2_fixed(x) -> tuple:
     truncated to 60 fraction bits.  NaN and inf lanes get a meaningless u (their results are
     replaced)."""
     x = as_float32(x)
+    if word_level():
+        k, u = _reduce_pio2_fixed_words(x.bits)
+        return k, Fixed(u, FK.U_FMT, _trusted=True)
     X, be, neg, small, finite, wide = _lanes(x)
     q1, q2, u_fixed = _payne_hanek(X, be)
     u_wide = ff.cast(u_fixed, FK.U_FMT)
     u = where(small, to_fixed(x, FK.U_FMT), where(neg, ff.neg(u_wide, out=FK.U_FMT), u_wide))
     return _k_of(q1, q2, neg, wide), u
+
+
+_SCALE_U = np.float32(2.0 ** FK.U_FMT.exp)
+
+
+def _reduce_pio2_fixed_words(bits: np.ndarray):
+    """``reduce_pio2_fixed``'s operations on words, from the encodings (uint32): (k uint8,
+    u raw int64 of ``FK.U_FMT``).
+
+    * ``ff.cast(u_fixed, U_FMT)`` (rounding down, wrapping) is u >> 1 (``U61.exp`` -
+      ``U_FMT.exp`` = 1 bit floored) and never wraps: |u_fixed| <= 2^61 pi/4 from its
+      factors' formats (r in [-1/2, 1/2) by construction, pio2 < 2^40 at 39 bits), so
+      |u >> 1| <= 2^60 and so is its negation: inside fixed<62,60>.
+    * ``to_fixed(x, U_FMT)`` (toward zero, wrapping) is read only on the small lanes,
+      |x| <= RN32(pi/4): there x 2^60 is exact in binary32 (a power-of-two scale, no
+      overflow, subnormals land in the normal range) and below 2^60, and the float32 ->
+      int64 cast truncates toward zero as the conversion does (only those lanes are
+      converted: the select discards the others)."""
+    U_EXP = U61.exp - FK.U_FMT.exp
+    shape = np.shape(bits)
+    flat = np.asarray(bits).reshape(-1)
+    X, neg, small, wide = _lanes_words(flat)
+    q1, q2, u = _payne_hanek_words(X)
+    u >>= np.int64(U_EXP)                                  # the cast: floor, no wrap
+    m = neg.astype(np.int64)
+    np.negative(m, out=m)                                  # 0 or -1 (all ones)
+    u ^= m
+    u -= m                                                 # the neg where neg: no wrap
+    i = np.flatnonzero(small)
+    u[i] = (flat.view(np.float32)[i] * _SCALE_U).astype(np.int64)   # small lanes: to_fixed
+    return _k_of_words(q1, q2, neg, wide).reshape(shape), u.reshape(shape)
 
 
 def _specials(x: ff.Float, y: ff.Float, tiny_x: bool) -> ff.Float:
@@ -283,13 +339,40 @@ def _specials(x: ff.Float, y: ff.Float, tiny_x: bool) -> ff.Float:
     X = bits_as_fixed(abs(x))
     if tiny_x:
         y = where(X < TINY_BITS, x, y)
-    return where(X < 0x7F800000, y, where(X == 0x7F800000, _DEFAULT_NAN, quiet_nan(x)))
+    return where(X < _INF_BITS, y, where(X == _INF_BITS, _DEFAULT_NAN, quiet_nan(x)))
+
+
+_QUIET_BIT = np.uint32(1 << 22)
+
+
+def _specials_words(xb: np.ndarray, y: np.ndarray, tiny_x: bool) -> np.ndarray:
+    """``_specials`` on the encodings (uint32; ``y`` is overwritten and returned), which the
+    exact variants call where ``word_level()``: the selects as masked copies;
+    ``quiet_nan``'s add of 2^22 where the quiet bit is clear is an OR of that bit (no
+    carry), a no-op where it is set.  Lanes are independent, so the non-finite lanes
+    (rarely any) are patched by index."""
+    X = xb & np.uint32(_MAG)
+    if tiny_x:
+        np.copyto(y, xb, where=X < np.uint32(TINY_BITS))
+    bad = np.flatnonzero(X >= np.uint32(_INF_BITS))
+    if bad.size:
+        xs = xb.reshape(-1)[bad]
+        y.reshape(-1)[bad] = np.where(X.reshape(-1)[bad] == np.uint32(_INF_BITS),
+                                      _DEFAULT_NAN.bits, xs | _QUIET_BIT)
+    return y
 
 
 def _sin_cos_exact(x, k, u, cos_shift):
     """sin (``cos_shift`` 0) or cos (1) of x from the fixed reduction (k, u): the fixed
-    merged kernel (sin lanes where k + shift is even), rounded once, signed by (k + shift)."""
+    merged kernel (sin lanes where k + shift is even), rounded once, signed by (k + shift).
+    Where ``word_level()``: the flag operations, the signed select and ``_specials`` on
+    words (the negation of a binary32 is a flip of its sign bit)."""
     k1, k2 = _bits_of_k(k)
+    if word_level():
+        want_sin, negate = (k1, k1 ^ k2) if cos_shift else (~k1, k2)
+        y = from_fixed(FK.sin_or_cos(u, want_sin)).bits.copy()
+        y ^= negate.astype(np.uint32) << np.uint32(31)
+        return ff.Float(_specials_words(x.bits, y, not cos_shift), ff.FLOAT32)
     if cos_shift:               # j = k + 1: even where k is odd; j >= 2 where k is 1 or 2
         want_sin, negate = k1, ff.flag_xor(k1, k2)
     else:
@@ -334,15 +417,69 @@ def _minus_reciprocal(t: Fixed, th: ff.Float) -> ff.Float:
     q + q (e1 + q tl): the correction (|.| < 2^-23) carries < 2^-40 of error, so the one
     rounding of the last add makes the result faithful (within 0.51 ulp)."""
     q = _MINUS_ONE / th
+    if word_level():
+        E, tl = _residuals_words(t.raw, th.bits, q.bits)
+    else:
+        E, tl = _residuals_ops(t, th, q)
+    e1 = from_fixed(Fixed(E, _E1_FMT, _trusted=True))           # exact: |E| < 2^25
+    tl = from_fixed(Fixed(tl, _TL_FMT, _trusted=True))
+    corr = e1 + fmul(q, tl, ftz=True)    # q tl, q corr: ~2^-24 |q| or 0, never subnormal
+    return q + fmul(q, corr, ftz=True)
+
+
+_E1_FMT = FixedFormat(_E32.size, 47)    # E read as e1 = E 2^-47 (the same bytes)
+
+
+def _residuals_ops(t: Fixed, th: ff.Float, q: ff.Float) -> tuple:
+    """``_minus_reciprocal``'s integer part as PE operations: the raws of E (1 + q th =
+    E 2^-47) and of tl = t - th (``_TL_FMT``)."""
     P = ff.mul(_significand(bits_as_fixed(abs(q))), _significand(bits_as_fixed(abs(th))),
                out=_P48)
     hi = P >= 3 << 45                           # |q th| = P 2^-47 (P near 2^47), else 2^-46
     E = where(hi, ff.sub(1 << 47, P, out=_E32), ff.shift(ff.sub(1 << 46, P, out=_E32), 1,
                                                          left=True))
-    e1 = from_fixed(Fixed.from_raw(E.raw, FixedFormat(32, 47)))   # exact: |E| < 2^25
-    tl = from_fixed(ff.sub(t, to_fixed(th, FK.U_FMT), out=_TL_FMT))
-    corr = e1 + fmul(q, tl, ftz=True)    # q tl, q corr: ~2^-24 |q| or 0, never subnormal
-    return q + fmul(q, corr, ftz=True)
+    return E.raw, ff.sub(t, to_fixed(th, FK.U_FMT), out=_TL_FMT).raw
+
+
+def _wrap_signed(v: np.ndarray, size: int) -> np.ndarray:
+    """int64 words (taken modulo 2^64) wrapped into a signed ``size``-bit format, in place."""
+    sh = np.uint64(64 - size)
+    u = v.view(np.uint64)
+    u <<= sh
+    v >>= sh.astype(np.int64)
+    return v
+
+
+_SCALE_TH = np.float32(2.0 ** FK.U_FMT.exp)
+
+
+def _residuals_words(t: np.ndarray, thb: np.ndarray, qb: np.ndarray) -> tuple:
+    """``_residuals_ops`` on int64 words, from t's raws and the encodings of th and q.
+
+    * significands: the low 23 bits (abs only clears bit 31) plus 2^23, no wrap; their
+      product P < 2^48 fits ``_P48``.
+    * E: sub into ``_E32`` wraps, so does the shift left; both branches are wrap32(2^47 -
+      P 2^s), s = 0 where hi, else 1 (wrapping commutes with doubling).
+    * tl (the callers' th = RN(t), any mode, of a fixed<62,60> t): |th| <= 2, so
+      ``to_fixed``'s trunc(th 2^60) is the float32 -> int64 cast of th 2^60 (exact
+      scaling); its wrap to 62 bits changes it by a multiple of 2^62, which the doubling
+      to tl's exponent 61 and the 40-bit wrap discard (2^63 = 0 mod 2^40); and that wrap
+      of 2 (t - th) 2^60 never acts: |t - th| < ulp(th) <= 2^-23 gives |tl| < 2^38."""
+    mq = qb.astype(np.int64)
+    mq &= (1 << U23.size) - 1
+    mq |= 1 << U23.size
+    P = thb.astype(np.int64)
+    P &= (1 << U23.size) - 1
+    P |= 1 << U23.size
+    P *= mq
+    lo = P < 3 << 45
+    P <<= lo.view(np.uint8).astype(np.int64)       # P 2^s
+    E = np.subtract(np.int64(1 << 47), P, out=P)
+    _wrap_signed(E, _E32.size)
+    tl = (thb.view(np.float32) * _SCALE_TH).astype(np.int64)
+    np.subtract(t, tl, out=tl)
+    tl <<= np.int64(_TL_FMT.exp - FK.U_FMT.exp)
+    return E, tl
 
 
 def _tan_exact(x, k, u):
@@ -350,7 +487,12 @@ def _tan_exact(x, k, u):
     even k, ``_minus_reciprocal`` for odd k (on every lane: SIMD)."""
     t = FK.odd("tan", u)
     th = from_fixed(t)
-    y = where(_bits_of_k(k)[0], _minus_reciprocal(t, th), th)
+    y = _minus_reciprocal(t, th)
+    if word_level():
+        y = y.bits.copy()
+        np.copyto(y, th.bits, where=~_bits_of_k(k)[0])
+        return ff.Float(_specials_words(x.bits, y, True), ff.FLOAT32)
+    y = where(_bits_of_k(k)[0], y, th)
     return _specials(x, y, True)
 
 
