@@ -347,13 +347,14 @@ _QUIET_BIT = np.uint32(1 << 22)
 
 def _specials_words(xb: np.ndarray, y: np.ndarray, tiny_x: bool) -> np.ndarray:
     """``_specials`` on the encodings (uint32; ``y`` is overwritten and returned), which the
-    exact variants call where ``word_level()``: the selects as masked copies;
+    exact variants call where ``word_level()``: lanes are independent, so the selects
+    patch the lanes they pick by index (tiny and non-finite lanes: rarely many);
     ``quiet_nan``'s add of 2^22 where the quiet bit is clear is an OR of that bit (no
-    carry), a no-op where it is set.  Lanes are independent, so the non-finite lanes
-    (rarely any) are patched by index."""
+    carry), a no-op where it is set."""
     X = xb & np.uint32(_MAG)
     if tiny_x:
-        np.copyto(y, xb, where=X < np.uint32(TINY_BITS))
+        tiny = np.flatnonzero(X < np.uint32(TINY_BITS))
+        y.reshape(-1)[tiny] = xb.reshape(-1)[tiny]
     bad = np.flatnonzero(X >= np.uint32(_INF_BITS))
     if bad.size:
         xs = xb.reshape(-1)[bad]
@@ -488,10 +489,12 @@ def _tan_exact(x, k, u):
     t = FK.odd("tan", u)
     th = from_fixed(t)
     y = _minus_reciprocal(t, th)
-    if word_level():
-        y = y.bits.copy()
-        np.copyto(y, th.bits, where=~_bits_of_k(k)[0])
-        return ff.Float(_specials_words(x.bits, y, True), ff.FLOAT32)
+    if word_level():                    # the select as th ^ ((y ^ th) & (0 - k bit 0))
+        m = (np.asarray(k) & np.uint8(1)).astype(np.uint32)
+        np.negative(m, out=m)
+        m &= y.bits ^ th.bits
+        m ^= th.bits
+        return ff.Float(_specials_words(x.bits, m, True), ff.FLOAT32)
     y = where(_bits_of_k(k)[0], y, th)
     return _specials(x, y, True)
 
