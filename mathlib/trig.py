@@ -29,8 +29,9 @@ sin/cos one merged pass (``polynomial.evaluate_sin_or_cos``), tan's -1/t a plain
 Cycles do not depend on the data.  Range tests (|x| <= pi/4, finite, inf, zero, sign, tiny)
 compare the bit pattern as integers, not as floats (same lanes, fewer cycles).
 Where ``word_level.word_level()`` holds (fast engine, nothing counting) the integer parts run
-as word-level twins on numpy words, the same bits: ``_payne_hanek_words``, the whole of
-``reduce_pio2_fixed`` (``_reduce_pio2_fixed_words``: ``_lanes_words``, ``_k_of_words``),
+as word-level twins on numpy words, the same bits: ``_payne_hanek_words``, the rest of
+``reduce_pio2_fixed`` and ``reduce_pio2`` (``_reduce_pio2_fixed_words``,
+``_reduce_pio2_words``; ``_lanes_words``, ``_k_of_words``),
 ``_specials_words``, and ``_residuals_words`` in ``_minus_reciprocal``; the binary32
 operations and conversions stay ``fixedfloat`` calls, in their order (rounding modes).
 
@@ -274,6 +275,9 @@ def reduce_pio2(x) -> tuple:
     2^-39.6 |u| of x - k pi/2) rounded to nearest-even.  NaN gives u = x, +-inf the default
     NaN 0xffc00000 (C: invalid), k = 0; the kernels' first op then quiets a NaN, as libm."""
     x = as_float32(x)
+    if word_level():
+        k, u = _reduce_pio2_words(x.bits)
+        return k, ff.Float(u, ff.FLOAT32)
     X, be, neg, small, finite, wide = _lanes(x)
     q1, q2, u_fixed = _payne_hanek(X, be)
     u_big = from_fixed(u_fixed)                                   # |x| = k*pi/2 + u_big
@@ -281,6 +285,24 @@ def reduce_pio2(x) -> tuple:
     u = where(small, x, where(finite, where(neg, -u_big, u_big),
                               where(isinf, _DEFAULT_NAN, x)))    # NaN: x, quieted by the kernel
     return _k_of(q1, q2, neg, wide), u
+
+
+def _reduce_pio2_words(bits: np.ndarray):
+    """``reduce_pio2``'s operations from the encodings (uint32): (k uint8, u's encodings),
+    the rounding of u still ``from_fixed`` (the current mode); the selects on words: the
+    negation flips the sign bit, the small and the non-finite lanes (x, or the default NaN
+    for +-inf) are patched by index."""
+    shape = np.shape(bits)
+    flat = np.asarray(bits).reshape(-1)
+    X, neg, small, wide = _lanes_words(flat)
+    q1, q2, u = _payne_hanek_words(X)
+    u = from_fixed(Fixed(u, U61, _trusted=True)).bits.copy()
+    u ^= neg.astype(np.uint32) << np.uint32(31)
+    i = np.flatnonzero(small)
+    u[i] = flat[i]
+    i = np.flatnonzero(X >= _INF_BITS)
+    u[i] = np.where(X[i] == _INF_BITS, _DEFAULT_NAN.bits, flat[i])
+    return _k_of_words(q1, q2, neg, wide).reshape(shape), u.reshape(shape)
 
 
 def reduce_pio2_fixed(x) -> tuple:

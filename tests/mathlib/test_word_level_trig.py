@@ -105,6 +105,16 @@ def test_exact_functions_in_every_rounding_mode(mode):
         _assert_same(words.bits, ops.bits, SOME, (name, mode))
 
 
+@pytest.mark.parametrize("mode", ("half_even", "zero", "up"))
+def test_fast_reduction_is_the_operations_bits(mode):
+    """``reduce_pio2`` (the fast variants'), whose u is rounded in the current mode."""
+    x = ff.Float(ALL if mode == "half_even" else SOME, F32)
+    with ff.rounding(mode):
+        (kw, uw), (ko, uo) = _both(lambda: trig.reduce_pio2(x))
+    _assert_same(kw, ko, x.bits, ("k", mode))
+    _assert_same(uw.bits, uo.bits, x.bits, ("u", mode))
+
+
 def test_exact_functions_with_flush_to_zero_and_stochastic_rounding():
     x = ff.Float(SOME, F32)
     for name, fn in FUNCS.items():
@@ -215,13 +225,14 @@ def test_operations_run_and_cycles_unchanged_when_cycles_are_counted(monkeypatch
     """Under a cycle count no twin runs (the PE operations charge the cycles), the cycles
     are those of the operations-only program; without a count the twins do run."""
     called = []
-    for name in ("_lanes_words", "_k_of_words", "_reduce_pio2_fixed_words",
+    for name in ("_lanes_words", "_k_of_words", "_reduce_pio2_fixed_words", "_reduce_pio2_words",
                  "_specials_words", "_residuals_words", "_payne_hanek_words"):
         fn = getattr(trig, name)
         monkeypatch.setattr(trig, name,
                             lambda *a, _fn=fn, _n=name: called.append(_n) or _fn(*a))
     x = ff.Float(_f32_bits([100.0, -3.0, 0.5, 1e-3, 0.0]), F32)
-    for name, fn in FUNCS.items():
+    fast = {n + " fast": (lambda v, _f=f: _f(v, variant="fast")) for n, f in FUNCS.items()}
+    for name, fn in {**FUNCS, **fast}.items():
         with ff.engine("fast"):
             with ff.count_cycles() as c:
                 counted = fn(x)
