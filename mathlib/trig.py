@@ -133,37 +133,33 @@ def _payne_hanek(X: Fixed, be: Fixed):
 
 @lru_cache(maxsize=None)
 def _window_words() -> tuple:
-    """What ``_window`` computes for each shift t = 0..128: (L' >> t) mod 2^96 as three
-    tables of 32-bit words (uint64, indexed by t), least significant first."""
+    """What ``_window`` computes for each biased exponent be = 0..255 (its shift t = 254 - be
+    wrapped to 8 bits and clamped to 128), F = (L' >> t) mod 2^96, as two tables of uint64
+    indexed by be: F's low 32-bit word f0 and its top 64 bits f2:f1."""
     lp = two_over_pi_bits(L_BITS) >> 32
-    return tuple(np.array([((lp >> t) >> (32 * i)) & 0xFFFFFFFF for t in range(129)],
-                          dtype=np.uint64) for i in range(3))
+    shifts = [min((254 - be) % 256, 128) for be in range(256)]
+    return tuple(np.array([((lp >> t) >> lo) & ((1 << bits) - 1) for t in shifts],
+                          dtype=np.uint64) for lo, bits in ((0, 32), (32, 64)))
 
 
 def _payne_hanek_words(X: np.ndarray):
     """``_payne_hanek_ops``'s (q1, q2, u raw) from the encodings X of |x|, on uint64 / int64
-    words: the window is a table lookup by t; M * F's three products fit 64 bits; the 102-bit
+    words: the window is a table lookup by be; M * F's three products fit 64 bits; the 102-bit
     product r * pio2 is split into four products of at most 52 bits and recombined with its
     floor (r = rh 2^32 + rl, P = Ph 2^20 + Pl: floor(rP / 2^40) = rh Ph 2^12 +
     floor((B + floor(rl Pl / 2^20)) / 2^20) with B = rh Pl 2^12 + rl Ph)."""
     U, I = np.uint64, np.int64
-    w0, w1, w2 = _window_words()
+    w0, w21 = _window_words()
     shape = np.shape(X)
     M = np.asarray(X).reshape(-1).astype(U)              # (in place from here: a few
     t = np.right_shift(M, U(23))                         # buffers, no per-step temporaries)
-    np.subtract(U(254), t, out=t)
-    t &= U(255)
-    np.minimum(t, U(128), out=t)                         # the shift, as _window's U8 wrap
+    t &= U(255)                                          # be, as _lanes' U8 cast
     ti = t.view(I)
     M &= U(0x7FFFFF)
     M |= U(0x800000)
-    S = np.take(w2, ti)
-    S *= M
-    S <<= U(32)                                          # the f2 product: exp 30 -> 62, wraps
-    f = np.take(w1, ti)
-    f *= M
-    S += f
-    np.take(w0, ti, out=f)
+    S = np.take(w21, ti)                                 # the f2 and f1 products at once:
+    S *= M                                               # (f2 2^32 + f1) M mod 2^64, as the
+    f = np.take(w0, ti)                                  # f2 product's shift to exp 62 wraps
     f *= M
     f >>= U(32)                                          # the f0 product: truncated
     S += f
@@ -226,7 +222,7 @@ _INF_BITS = 0x7F800000
 
 
 def _lanes_words(bits: np.ndarray):
-    """``_lanes``'s (X raw as int64, neg, small, wide) from the encodings (uint32), with
+    """``_lanes``'s (X raw as uint32, neg, small, wide) from the encodings (uint32), with
     compares on the 32-bit words (``be`` is not needed: finite = be < 255 is X < 0x7f800000,
     as X >> 23 = be; wide, PIO4 < X < INF, is one unsigned compare of X - PIO4 - 1)."""
     b = np.asarray(bits, dtype=np.uint32)
@@ -235,7 +231,7 @@ def _lanes_words(bits: np.ndarray):
     small = X <= np.uint32(PIO4_BITS)
     wide = X - np.uint32(PIO4_BITS + 1)
     wide = wide < np.uint32(_INF_BITS - PIO4_BITS - 1)
-    return X.astype(np.int64), neg, small, wide
+    return X, neg, small, wide
 
 
 def _k_of(q1, q2, neg, wide) -> np.ndarray:
@@ -300,8 +296,8 @@ def _reduce_pio2_words(bits: np.ndarray):
     u ^= neg.astype(np.uint32) << np.uint32(31)
     i = np.flatnonzero(small)
     u[i] = flat[i]
-    i = np.flatnonzero(X >= _INF_BITS)
-    u[i] = np.where(X[i] == _INF_BITS, _DEFAULT_NAN.bits, flat[i])
+    i = np.flatnonzero(X >= np.uint32(_INF_BITS))
+    u[i] = np.where(X[i] == np.uint32(_INF_BITS), _DEFAULT_NAN.bits, flat[i])
     return _k_of_words(q1, q2, neg, wide).reshape(shape), u.reshape(shape)
 
 

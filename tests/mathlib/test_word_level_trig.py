@@ -156,7 +156,9 @@ def test_lanes_twin_is_the_operations_flags():
     x = ff.Float(ALL, F32)
     X, be, neg, small, finite, wide = trig._lanes(x)
     wX, wneg, wsmall, wwide = trig._lanes_words(ALL)
-    for got, want, what in ((wX, X.raw, "X"), (wneg, neg, "neg"), (wsmall, small, "small"),
+    assert wX.dtype == np.uint32
+    for got, want, what in ((wX.astype(np.int64), X.raw, "X"), (wneg, neg, "neg"),
+                            (wsmall, small, "small"),
                             (wwide, wide, "wide")):
         _assert_same(got, want, ALL, what)
 
