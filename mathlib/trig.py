@@ -238,15 +238,14 @@ def _k_of(q1, q2, neg, wide) -> np.ndarray:
     """k mod 4 (uint8, the host's view of the two flags holding its bits: no PE work) of x
     from |x|'s bits q1, q2: -k mod 4 keeps bit 0 and flips bit 1 where bit 0 is set; lanes
     off the wide path get k = 0."""
-    if word_level():
-        return _k_of_words(q1, q2, neg, wide)
     q2 = ff.flag_xor(q2, ff.flag_and(neg, q1))
     b0, b1 = ff.flag_and(q1, wide), ff.flag_and(q2, wide)
     return (b1.astype(np.uint8) << 1) | b0.astype(np.uint8)
 
 
 def _k_of_words(q1, q2, neg, wide) -> np.ndarray:
-    """``_k_of``'s flag operations on the flags' bytes (0 or 1): bit 1 = q2 ^ (neg & q1),
+    """``_k_of``'s flag operations (the reductions' twins call it) on the flags' bytes (bool
+    arrays, 0 or 1): bit 1 = q2 ^ (neg & q1),
     bit 0 = q1, both cleared off the wide lanes (a product with wide's 0 or 1)."""
     k = np.logical_and(neg, q1)
     k ^= q2
@@ -369,16 +368,17 @@ def _specials_words(xb: np.ndarray, y: np.ndarray, tiny_x: bool) -> np.ndarray:
     patch the lanes they pick by index (tiny and non-finite lanes: rarely many);
     ``quiet_nan``'s add of 2^22 where the quiet bit is clear is an OR of that bit (no
     carry), a no-op where it is set."""
+    shape = np.shape(y)
+    xb, yf = np.asarray(xb).reshape(-1), y.reshape(-1)
     X = xb & np.uint32(_MAG)
     if tiny_x:
         tiny = np.flatnonzero(X < np.uint32(TINY_BITS))
-        y.reshape(-1)[tiny] = xb.reshape(-1)[tiny]
+        yf[tiny] = xb[tiny]
     bad = np.flatnonzero(X >= np.uint32(_INF_BITS))
     if bad.size:
-        xs = xb.reshape(-1)[bad]
-        y.reshape(-1)[bad] = np.where(X.reshape(-1)[bad] == np.uint32(_INF_BITS),
-                                      _DEFAULT_NAN.bits, xs | _QUIET_BIT)
-    return y
+        yf[bad] = np.where(X[bad] == np.uint32(_INF_BITS), _DEFAULT_NAN.bits,
+                           xb[bad] | _QUIET_BIT)
+    return yf.reshape(shape)
 
 
 def _sin_cos_exact(x, k, u, cos_shift):
@@ -484,6 +484,8 @@ def _residuals_words(t: np.ndarray, thb: np.ndarray, qb: np.ndarray) -> tuple:
       scaling); its wrap to 62 bits changes it by a multiple of 2^62, which the doubling
       to tl's exponent 61 and the 40-bit wrap discard (2^63 = 0 mod 2^40); and that wrap
       of 2 (t - th) 2^60 never acts: |t - th| < ulp(th) <= 2^-23 gives |tl| < 2^38."""
+    shape = np.shape(t)
+    t, thb, qb = (np.asarray(a).reshape(-1) for a in (t, thb, qb))
     mq = qb.astype(np.int64)
     mq &= (1 << U23.size) - 1
     mq |= 1 << U23.size
@@ -498,7 +500,7 @@ def _residuals_words(t: np.ndarray, thb: np.ndarray, qb: np.ndarray) -> tuple:
     tl = (thb.view(np.float32) * _SCALE_TH).astype(np.int64)
     np.subtract(t, tl, out=tl)
     tl <<= np.int64(_TL_FMT.exp - FK.U_FMT.exp)
-    return E, tl
+    return E.reshape(shape), tl.reshape(shape)
 
 
 def _tan_exact(x, k, u):
@@ -508,11 +510,12 @@ def _tan_exact(x, k, u):
     th = from_fixed(t)
     y = _minus_reciprocal(t, th)
     if word_level():                    # the select as th ^ ((y ^ th) & (0 - k bit 0))
-        m = (np.asarray(k) & np.uint8(1)).astype(np.uint32)
+        tb = th.bits.reshape(-1)
+        m = (np.asarray(k).reshape(-1) & np.uint8(1)).astype(np.uint32)
         np.negative(m, out=m)
-        m &= y.bits ^ th.bits
-        m ^= th.bits
-        return ff.Float(_specials_words(x.bits, m, True), ff.FLOAT32)
+        m &= y.bits.reshape(-1) ^ tb
+        m ^= tb
+        return ff.Float(_specials_words(x.bits, m.reshape(th.shape), True), ff.FLOAT32)
     y = where(_bits_of_k(k)[0], y, th)
     return _specials(x, y, True)
 

@@ -144,6 +144,18 @@ def test_fast_variants_and_reduced_domain_are_the_operations_bits(name):
     _assert_same(words.bits, ops.bits, xr.bits, (name, "on_reduced_domain"))
 
 
+@pytest.mark.parametrize("variant", ("exact", "fast"))
+def test_scalars_and_shapes(variant):
+    """0-d and 2-D arguments come back with their shape and the operations' bits."""
+    args = (np.float32(3.5), np.array(-7.0, np.float32), np.float32(1e-3),
+            np.array([[1.0, 100.0, -0.1], [np.inf, np.nan, 2.0 ** -40]], np.float32))
+    for a in args:
+        for name, fn in FUNCS.items():
+            words, ops = _both(lambda: fn(a, variant=variant))
+            assert words.shape == ops.shape == np.shape(a), (name, a)
+            _assert_same(words.bits, ops.bits, np.asarray(a).view(np.uint32), (name, a))
+
+
 def test_reduction_is_the_operations_bits():
     x = ff.Float(ALL[:ALL.size // 2 * 2].reshape(-1, 2), F32)   # a 2-D shape comes back
     (kw, uw), (ko, uo) = _both(lambda: trig.reduce_pio2_fixed(x))
@@ -167,11 +179,8 @@ def test_k_of_twin_is_the_operations_flags():
     flags = (np.arange(16)[:, None] >> np.arange(4)) & 1 == 1      # every combination
     q1, q2, neg, wide = (np.ascontiguousarray(flags[:, i]) for i in range(4))
     with ff.engine("fast"):
-        want = trig._k_of(q1, q2, neg, wide)
-        with operations_only():
-            ops = trig._k_of(q1, q2, neg, wide)
+        ops = trig._k_of(q1, q2, neg, wide)
     _assert_same(trig._k_of_words(q1, q2, neg, wide), ops, np.arange(16), "k")
-    _assert_same(want, ops, np.arange(16), "k via _k_of")
 
 
 def test_specials_twin_is_the_operations_bits():
