@@ -47,6 +47,7 @@ import numpy as np
 
 import fixedfloat as ff
 from fixedfloat import Fixed, FixedFormat, from_fixed, to_fixed, where
+from fixedfloat.fixed_fast import wrap as wrap_raw
 
 from . import fixed_kernels as FK
 from .bits import U8, U32, bits_as_fixed, quiet_nan, signbit
@@ -217,7 +218,7 @@ def _lanes(x: ff.Float):
     return X, be, signbit(x), small, finite, ff.flag_and(finite, ff.flag_not(small))
 
 
-_SIGN, _MAG = 1 << 31, (1 << 31) - 1   # a binary32 encoding's sign bit and the rest
+_MAG = ff.FLOAT32.sign_bit - 1         # a binary32 encoding without its sign bit
 _INF_BITS = 0x7F800000
 
 
@@ -244,9 +245,9 @@ def _k_of(q1, q2, neg, wide) -> np.ndarray:
 
 
 def _k_of_words(q1, q2, neg, wide) -> np.ndarray:
-    """``_k_of``'s flag operations (the reductions' twins call it) on the flags' bytes (bool
-    arrays, 0 or 1): bit 1 = q2 ^ (neg & q1),
-    bit 0 = q1, both cleared off the wide lanes (a product with wide's 0 or 1)."""
+    """``_k_of``'s flag operations (the reductions' twins call it) on the bytes of the bool
+    flags (0 or 1): bit 1 = q2 ^ (neg & q1), bit 0 = q1, both cleared off the wide lanes (a
+    product with wide's 0 or 1)."""
     k = np.logical_and(neg, q1)
     k ^= q2
     k = k.view(np.uint8) << np.uint8(1)
@@ -276,7 +277,7 @@ def reduce_pio2(x) -> tuple:
     X, be, neg, small, finite, wide = _lanes(x)
     q1, q2, u_fixed = _payne_hanek(X, be)
     u_big = from_fixed(u_fixed)                                   # |x| = k*pi/2 + u_big
-    isinf = X == 0x7F800000
+    isinf = X == _INF_BITS
     u = where(small, x, where(finite, where(neg, -u_big, u_big),
                               where(isinf, _DEFAULT_NAN, x)))    # NaN: x, quieted by the kernel
     return _k_of(q1, q2, neg, wide), u
@@ -359,7 +360,7 @@ def _specials(x: ff.Float, y: ff.Float, tiny_x: bool) -> ff.Float:
     return where(X < _INF_BITS, y, where(X == _INF_BITS, _DEFAULT_NAN, quiet_nan(x)))
 
 
-_QUIET_BIT = np.uint32(1 << 22)
+_QUIET_BIT = np.uint32(ff.FLOAT32.quiet_bit)
 
 
 def _specials_words(xb: np.ndarray, y: np.ndarray, tiny_x: bool) -> np.ndarray:
@@ -446,6 +447,8 @@ def _minus_reciprocal(t: Fixed, th: ff.Float) -> ff.Float:
     return q + fmul(q, corr, ftz=True)
 
 
+_P_ONE = 1 << 47                        # P of |q th| = 1 where |q th| = P 2^-47
+_P_SPLIT = 3 << 45                      # P between 2^46 and 2^47: which scale P has
 _E1_FMT = FixedFormat(_E32.size, 47)    # E read as e1 = E 2^-47 (the same bytes)
 
 
@@ -454,22 +457,10 @@ def _residuals_ops(t: Fixed, th: ff.Float, q: ff.Float) -> tuple:
     E 2^-47) and of tl = t - th (``_TL_FMT``)."""
     P = ff.mul(_significand(bits_as_fixed(abs(q))), _significand(bits_as_fixed(abs(th))),
                out=_P48)
-    hi = P >= 3 << 45                           # |q th| = P 2^-47 (P near 2^47), else 2^-46
-    E = where(hi, ff.sub(1 << 47, P, out=_E32), ff.shift(ff.sub(1 << 46, P, out=_E32), 1,
-                                                         left=True))
+    hi = P >= _P_SPLIT                  # |q th| = P 2^-47 (P near 2^47), else 2^-46
+    E = where(hi, ff.sub(_P_ONE, P, out=_E32), ff.shift(ff.sub(_P_ONE >> 1, P, out=_E32), 1,
+                                                        left=True))
     return E.raw, ff.sub(t, to_fixed(th, FK.U_FMT), out=_TL_FMT).raw
-
-
-def _wrap_signed(v: np.ndarray, size: int) -> np.ndarray:
-    """int64 words (taken modulo 2^64) wrapped into a signed ``size``-bit format, in place."""
-    sh = np.uint64(64 - size)
-    u = v.view(np.uint64)
-    u <<= sh
-    v >>= sh.astype(np.int64)
-    return v
-
-
-_SCALE_TH = np.float32(2.0 ** FK.U_FMT.exp)
 
 
 def _residuals_words(t: np.ndarray, thb: np.ndarray, qb: np.ndarray) -> tuple:
@@ -478,7 +469,8 @@ def _residuals_words(t: np.ndarray, thb: np.ndarray, qb: np.ndarray) -> tuple:
     * significands: the low 23 bits (abs only clears bit 31) plus 2^23, no wrap; their
       product P < 2^48 fits ``_P48``.
     * E: sub into ``_E32`` wraps, so does the shift left; both branches are wrap32(2^47 -
-      P 2^s), s = 0 where hi, else 1 (wrapping commutes with doubling).
+      P 2^s), s = 0 where hi, else 1 (wrapping commutes with doubling): the fast engine's
+      in-place wrap.
     * tl (the callers' th = RN(t), any mode, of a fixed<62,60> t): |th| <= 2, so
       ``to_fixed``'s trunc(th 2^60) is the float32 -> int64 cast of th 2^60 (exact
       scaling); its wrap to 62 bits changes it by a multiple of 2^62, which the doubling
@@ -493,11 +485,10 @@ def _residuals_words(t: np.ndarray, thb: np.ndarray, qb: np.ndarray) -> tuple:
     P &= (1 << U23.size) - 1
     P |= 1 << U23.size
     P *= mq
-    lo = P < 3 << 45
+    lo = P < _P_SPLIT
     P <<= lo.view(np.uint8).astype(np.int64)       # P 2^s
-    E = np.subtract(np.int64(1 << 47), P, out=P)
-    _wrap_signed(E, _E32.size)
-    tl = (thb.view(np.float32) * _SCALE_TH).astype(np.int64)
+    E = wrap_raw(np.subtract(np.int64(_P_ONE), P, out=P), _E32, inplace=True)
+    tl = (thb.view(np.float32) * _SCALE_U).astype(np.int64)
     np.subtract(t, tl, out=tl)
     tl <<= np.int64(_TL_FMT.exp - FK.U_FMT.exp)
     return E.reshape(shape), tl.reshape(shape)
