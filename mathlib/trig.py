@@ -437,14 +437,21 @@ def _minus_reciprocal(t: Fixed, th: ff.Float) -> ff.Float:
     q + q (e1 + q tl): the correction (|.| < 2^-23) carries < 2^-40 of error, so the one
     rounding of the last add makes the result faithful (within 0.51 ulp)."""
     q = _MINUS_ONE / th
-    if word_level():
+    words = word_level()
+    if words:
         E, tl = _residuals_words(t.raw, th.bits, q.bits)
     else:
         E, tl = _residuals_ops(t, th, q)
     e1 = from_fixed(Fixed(E, _E1_FMT, _trusted=True))           # exact: |E| < 2^25
     tl = from_fixed(Fixed(tl, _TL_FMT, _trusted=True))
-    corr = e1 + fmul(q, tl, ftz=True)    # q tl, q corr: ~2^-24 |q| or 0, never subnormal
-    return q + fmul(q, corr, ftz=True)
+    # q tl, q corr: ~2^-24 |q| or 0, never subnormal, so the flush-to-zero multiply (the PE's
+    # cheaper one) gives the plain product's bits on every lane, in every mode: |q| >= 1/2
+    # (|th| <= 2) or inf (th = 0, then t = tl = 0 and both give NaN); tl and e1 are 0 or at
+    # least 2^-61 (nonzero raws at exponents 61 and 47), so |q tl| >= 2^-62 and corr, a
+    # nonzero sum on the grid of 2^-85, gives |q corr| >= 2^-86.  The word level takes the
+    # plain multiply, which the fast engine runs natively (the flushing one checks lanes).
+    corr = e1 + fmul(q, tl, ftz=not words)
+    return q + fmul(q, corr, ftz=not words)
 
 
 _P_ONE = 1 << 47                        # P of |q th| = 1 where |q th| = P 2^-47
