@@ -38,7 +38,7 @@ from . import fixed_kernels as FK
 from .bits import bits_as_fixed, quiet_nan, signbit
 from .constants import fixed_pi
 from .polynomial import as_float32, check_variant, const, evaluate
-from .word_level import word_level
+from .word_level import word_level, wrap as wrap_words
 
 __all__ = ["atan", "atan2", "shift_right_by"]
 
@@ -75,18 +75,6 @@ _PIO2_R = fixed_pi(1, 2, FK.R_FMT)
 _PI_R = fixed_pi(1, 1, FK.R_FMT)
 
 
-def _wrap(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
-    """int64 words ``v`` reduced modulo 2^size into ``fmt``'s range, in place (an op's
-    "high bits wrapped" into ``out``)."""
-    if fmt.signed:
-        sh = _I64(64 - fmt.size)
-        v <<= sh
-        v >>= sh
-    else:
-        v &= _I64((1 << fmt.size) - 1)
-    return v
-
-
 def _trunc_div(num: np.ndarray, den: np.ndarray, s: int) -> np.ndarray:
     """trunc(num 2^s / den) for int64 words, den > 0 and |num| 2^s < 2^63 (``ff.div``'s
     quotient toward zero, before its wrap): the magnitude floored, the sign put back.  In
@@ -121,24 +109,6 @@ def _pick_bits(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a *= c
     a ^= b
     return a
-
-
-_F64_BITS = 53                               # from_fixed's exact float64 path: size <= 53
-
-
-def _narrowed_to_odd(r: np.ndarray, fmt: FixedFormat) -> Fixed:
-    """Words ``r`` of ``fmt`` (wider than 53 bits) floored to 53 bits with the dropped bits
-    ORed into the last kept one (round to odd at 2^-(exp - drop), either sign), in place.  Where
-    |r| >= 2^(size - 28) the result keeps >= 26 significant bits, and rounding it to
-    binary32 in any mode gives the rounding of r itself (Boldo & Melquiond 2008, as
-    ``fixedfloat.float_convert`` uses it): ``from_fixed`` of it has r's bits, by its exact
-    float64 path (float_convert's 53-bit round to odd of wider formats costs ~60x more);
-    0 stays 0."""
-    drop = fmt.size - _F64_BITS
-    sticky = (r & _I64((1 << drop) - 1)) != 0
-    r >>= _I64(drop)
-    r |= sticky
-    return _trusted(r, FixedFormat(_F64_BITS, fmt.exp - drop, fmt.signed))
 
 
 def _log_shift_total(stages) -> int | None:
@@ -258,11 +228,11 @@ def _atan_exact_words(x):
     off = np.multiply(mid, _I64(int(_PIO4_U.raw)), out=e)     # off: pi/4 on 1/2 <= a < 2,
     r += off                                                  # pi/2 on a >= 2
     r += np.multiply(big, _I64(int(_PIO2_U.raw) - int(_PIO4_U.raw)), out=off)
-    _wrap(r, FK.U_FMT)
-    rf = from_fixed(_narrowed_to_odd(r, FK.U_FMT))            # r >= 0.45 where it is used
+    wrap_words(r, FK.U_FMT)
+    rf = from_fixed(_trusted(r, FK.U_FMT))
     qr = np.subtract(onep, _I64(int(FK.ONE_Q.raw)), out=t)    # exact at 2^-30, then 2^-31
     qr <<= _I64(FK.Q_FMT.exp - FK.ONEQ_FMT.exp)
-    qf = from_fixed(_trusted(_wrap(qr, FK.Q_FMT), FK.Q_FMT))
+    qf = from_fixed(_trusted(wrap_words(qr, FK.Q_FMT), FK.Q_FMT))
     y = _pick_bits(small, (ax + ax * qf).bits, rf.bits)
     return _finish_sign_nan(y, x.bits, ((nan, x.bits),), shape)
 
@@ -274,7 +244,7 @@ def _times_one_plus_q(t: np.ndarray, scratch: np.ndarray, out: np.ndarray,
     the product's floor (its wrap into ``fmt`` is the caller's)."""
     x2 = np.multiply(t, t, out=scratch)                       # |t| <= 2^31: t^2 <= 2^62
     x2 >>= _I64(2 * _T_FMT.exp - FK.X2_FMT.exp)
-    _wrap(x2, FK.X2_FMT)
+    wrap_words(x2, FK.X2_FMT)
     onep = FK.one_plus_ratio("atan_r", _trusted(x2, FK.X2_FMT)).raw
     p = np.multiply(t, onep, out=out)
     p >>= _I64(_T_FMT.exp + FK.ONEQ_FMT.exp - fmt.exp)
@@ -376,7 +346,7 @@ def _atan2_exact_words(y, x, ay, ax, swap, num, den):
     Md |= _I64(_HIDDEN)
     d = en.raw.astype(_I64)
     d -= ed.raw
-    _wrap(d, _D_FMT)
+    wrap_words(d, _D_FMT)
     same = d == 0
     near = d == -1
     near &= Mn >= Md
@@ -391,14 +361,14 @@ def _atan2_exact_words(y, x, ay, ax, swap, num, den):
     q = _trunc_div(N, D, _Q30.exp - _SIG27.exp + _SIG27.exp)
     # t: q (B lanes) or q >> nd, nd = min(-d, 40) as 8 bits (shift_right_by's floor: a shift
     # by min(nd, 63)), both cast to 2^-31 (wrapped); 0 for zeros and two infinities
-    nd = _wrap(np.negative(d, out=md2), _D_FMT)
+    nd = wrap_words(np.negative(d, out=md2), _D_FMT)
     np.minimum(nd, _ND_CLAMP, out=nd)
-    _wrap(nd, _E8)
+    wrap_words(nd, _E8)
     np.minimum(nd, _log_shift_total(_ATAN2_STAGES), out=nd)
     nd *= ~near
     t = np.right_shift(q, nd, out=Md)
     t <<= _I64(_T_FMT.exp - _Q30.exp)
-    _wrap(t, _T_FMT)
+    wrap_words(t, _T_FMT)
     nb, db = num.bits, den.bits
     dinf = db == _INF_BITS
     zero = nb < _INF_BITS
@@ -427,10 +397,10 @@ def _atan2_exact_words(y, x, ay, ax, swap, num, den):
     rel = ~rel
     v = np.multiply(q, onep, out=q)                           # |q onep| < 2^62
     v >>= _I64(_Q30.exp + FK.ONEQ_FMT.exp - FK.R_FMT.exp)
-    v = _wrap(_pick(rel, v, A), FK.R_FMT)                     # r's wrap (|K + g A| < 2^62)
+    v = wrap_words(_pick(rel, v, A), FK.R_FMT)                     # r's wrap (|K + g A| < 2^62)
     d *= rel
     # v >= 0.45 or v = 0 where it is used (r = K + g A, or q (1 + Q) with q > 1/2)
-    f = from_fixed(_narrowed_to_odd(v, FK.R_FMT)).bits
+    f = from_fixed(_trusted(v, FK.R_FMT)).bits
     out = _ldexp_words(f, d, tmp, A)
     return _finish_sign_nan(out, y.bits, ((ax.bits > _INF_BITS, x.bits),
                                           (ay.bits > _INF_BITS, y.bits)), shape)

@@ -81,7 +81,7 @@ from . import kernel_forms
 from .bits import bits_as_fixed, is_nan as _is_nan
 from .fixed_kernels import fixed_coefficients, horner_fixed
 from .polynomial import as_float32, check_variant, const, evaluate, horner, kernel
-from .word_level import word_level
+from .word_level import word_level, wrap as wrap_words
 
 __all__ = ["exp", "exp2", "log", "log2", "pow", "sqrt"]
 
@@ -160,15 +160,6 @@ def _work(slot: int, shape) -> np.ndarray:
     if a is None or a.size < n:
         a = bufs[slot] = np.empty(n, _I64)
     return a[:n].reshape(shape)
-
-
-def _wrap_words(v: np.ndarray, fmt: FX) -> np.ndarray:
-    """v (int64, in place) reduced modulo 2^size into the signed format ``fmt``: the low
-    ``size`` bits moved to the top and sign-extended back (what every op's wrap does)."""
-    sh = _I64(64 - fmt.size)
-    v <<= sh
-    v >>= sh
-    return v
 
 
 def _nan_select_words(b: np.ndarray, m: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -314,7 +305,7 @@ def _one_plus_words(u: np.ndarray, p: np.ndarray) -> np.ndarray:
     y = np.multiply(u, p, out=np.empty(np.shape(u), _I64))
     y >>= _I64(_UK_FMT.exp)
     y += _I64(_ONE_PK.raw)
-    return _wrap_words(y, _PK_FMT)
+    return wrap_words(y, _PK_FMT)
 
 
 @_nearest
@@ -542,7 +533,7 @@ def _halving_words(mb: np.ndarray, e: ff.Fixed):
     encodings mb compared as integers), ee = wrap16(e - small) in frexp's exponent format."""
     small = mb < _LOG_LO_BITS
     ee = np.subtract(e.raw, small, out=_work(1, small.shape), dtype=_I64)
-    return small, _wrap_words(ee, e.fmt)
+    return small, wrap_words(ee, e.fmt)
 
 
 def _log_reduce_words(mb: np.ndarray, e: ff.Fixed):
@@ -556,7 +547,7 @@ def _log_reduce_words(mb: np.ndarray, e: ff.Fixed):
     X -= _M_OFFSET
     np.left_shift(X, small, out=X)
     X -= _I64(1 << _XL_FMT.exp)
-    _wrap_words(X, _XI_FMT)
+    wrap_words(X, _XI_FMT)
     return X, ee, small
 
 
@@ -588,7 +579,7 @@ def _log_fast_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
     else:
         ee <<= _I64(yfmt.exp)
     y += ee
-    return _wrap_words(y, yfmt)
+    return wrap_words(y, yfmt)
 
 
 def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
@@ -629,7 +620,7 @@ def _log_exact_words(mb: np.ndarray, e: ff.Fixed, kname: str) -> np.ndarray:
         y = np.multiply(p, X, out=np.empty_like(X))
         y <<= _I64(yfmt.exp - _XL_FMT.exp - pfmt.exp)  # X p 2^2 (2^-56) floored to 2^-55
         X *= _I64(3)                               # 1.5 X at 2^-25 = 3X, fixed<27,25>
-        _wrap_words(X, _LOG2_HEAD_FMT)
+        wrap_words(X, _LOG2_HEAD_FMT)
         X <<= _I64(yfmt.exp - _LOG2_HEAD_FMT.exp)
         y += X
         ee.view(_U64)[...] <<= _U64(yfmt.exp)
@@ -748,7 +739,7 @@ def _add_low_words(th: np.ndarray, tl: np.ndarray) -> np.ndarray:
     th to +-200 keeps it inside)."""
     t = np.right_shift(tl, _I64(_TL_FMT.exp - _T2_FMT.exp), out=np.empty(np.shape(tl), _I64))
     t += th
-    return _wrap_words(t, _T2_FMT)
+    return wrap_words(t, _T2_FMT)
 
 
 def _is_int_odd(y, ar=_FloatArith):

@@ -35,7 +35,7 @@ from . import fixed_kernels as FK
 from .bits import _QUIET, bits_as_fixed, quiet_nan, signbit
 from .constants import fixed_pi
 from .polynomial import as_float32, check_variant, const, evaluate
-from .word_level import word_level
+from .word_level import word_level, wrap as wrap_words
 
 __all__ = ["asin", "acos"]
 
@@ -133,18 +133,6 @@ def _acos_exact(x):
 # (a select; no flags), so their intermediate values never reach a result.  Selects are
 # y ^ ((v ^ y) & m) with m = 0 or all ones (the branch-free form of ``where``).
 
-def _wrap(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
-    """v (int64, in place) reduced into ``fmt``'s raw range: the ops' "high bits wrapped"."""
-    if fmt.signed:
-        h = np.int64(1 << (fmt.size - 1))
-        v += h
-        v &= np.int64((1 << fmt.size) - 1)
-        v -= h
-    else:
-        v &= np.int64((1 << fmt.size) - 1)
-    return v
-
-
 def _select(m: np.ndarray, v: np.ndarray, y: np.ndarray) -> np.ndarray:
     """v where the mask m is all ones, y where it is 0 (into y, in place)."""
     t = v ^ y
@@ -177,7 +165,7 @@ def _parts_words(xb: np.ndarray):
 def _radicand_words(z: np.ndarray) -> np.ndarray:
     """cast(z, fixed<61,62>)'s raw: z << 30, wrapped to 61 bits (a new array)."""
     n = z << (_RAD_FMT.exp - FK.X2_FMT.exp)
-    return _wrap(n, _RAD_FMT)
+    return wrap_words(n, _RAD_FMT)
 
 
 def _root_words(n: np.ndarray) -> np.ndarray:
@@ -197,32 +185,8 @@ def _root_words(n: np.ndarray) -> np.ndarray:
 
 
 def _from_fixed_words(raw: np.ndarray, fmt: FixedFormat) -> np.ndarray:
-    """from_fixed(Fixed(raw, fmt)).bits for the formats here (size <= 62, 0 < exp <= 126),
-    on words in nearest-even (other modes: the operation).  Flush-to-zero cannot change it:
-    nonzero values are >= 2^-exp, normal.  Up to 53 bits: float64(raw) is exact, one
-    rounding to binary32.  Wider: raw rounded to odd at bit J = size - 53 (the bits below
-    ORed into bit J: <= 53 significant bits, exact in float64), then rounded to binary32,
-    equals one rounding (Boldo & Melquiond 2008) where binary32's half ulp lies above bit
-    J + 1, |raw| >= 2^(J + 25); below that float64(raw) itself is exact."""
-    if ff.current_rounding() != "half_even" or not 0 < fmt.exp <= -ff.FLOAT32.emin \
-            or fmt.size > 62:
-        return from_fixed(Fixed(raw, fmt, _trusted=True)).bits
-    if fmt.size > 53:
-        J = fmt.size - 53
-        low = np.int64((1 << J) - 1)
-        sticky = raw & low
-        sticky += low
-        sticky &= np.int64(1 << J)                # 2^J where a bit below J is set
-        v = raw & ~low
-        v |= sticky
-        tiny = raw + np.int64(1 << (J + 25))
-        tiny >>= J + 26                           # 0 where |raw| < 2^(J + 25) (-2^(J+25) too)
-        np.copyto(v, raw, where=tiny == 0)
-    else:
-        v = raw
-    f = v.astype(np.float64)
-    f *= 2.0 ** -fmt.exp                          # exact (normal range)
-    return f.astype(np.float32).view(np.uint32)
+    """from_fixed(Fixed(raw, fmt)).bits (the operation: one rounding in the current mode)."""
+    return from_fixed(Fixed(raw, fmt, _trusted=True)).bits
 
 
 def _times_onep(v: np.ndarray, v_exp: int, onep: np.ndarray) -> np.ndarray:
@@ -251,10 +215,10 @@ def _asin_exact_words(x: ff.Float) -> ff.Float:
     K = _times_onep(_root_words(_radicand_words(z)), _ROOT_FMT.exp, onep)
     K += K                                        # K + K: s < 2^30.5, |K| < 2^59.5: no wrap
     r = np.subtract(_PIO2_R.raw, K, out=K)
-    r = _from_fixed_words(_wrap(r, FK.R_FMT), FK.R_FMT)
+    r = _from_fixed_words(wrap_words(r, FK.R_FMT), FK.R_FMT)
     q = onep - FK.ONE_Q.raw                       # sub(onep, ONE_Q, out=Q_FMT): exact, then
     q <<= FK.Q_FMT.exp - FK.ONEQ_FMT.exp          # at Q_FMT's exponent, wrapped
-    q = ff.Float(_from_fixed_words(_wrap(q, FK.Q_FMT), FK.Q_FMT), ff.FLOAT32)
+    q = ff.Float(_from_fixed_words(wrap_words(q, FK.Q_FMT), FK.Q_FMT), ff.FLOAT32)
     xf = ff.Float(xb, ff.FLOAT32)
     y = (xf + xf * q).bits                        # a new array (selected into below)
     r ^= xb & np.uint32(_SIGN_BIT)                # where(signbit, -r, r): neg flips the sign
@@ -289,7 +253,7 @@ def _acos_exact_words(x: ff.Float) -> ff.Float:
     ax -= neg                                     # neg(ax): no wrap (|ax| <= 2^60)
     r = np.subtract(_PIO2_R.raw, ax, out=ax)      # small: |r| < 2^60 + pi/2 2^59 < 2^61,
     far = np.subtract(_PI_R.raw, K2)              # no wrap; x < -1/2: pi - 2 K, wrapped
-    r = _select(big, _select(neg, _wrap(far, FK.R_FMT), K2), r)
+    r = _select(big, _select(neg, wrap_words(far, FK.R_FMT), K2), r)
     # e = ((ez - parity) >> 1) - 62 = (ez >> 1) - 62 = (E >> 1) - X2_FMT.exp / 2 - 62 in
     # fixed<16,0> (ez - parity >= 0 in 8 bits: no wrap; e in [-62, 65]); 0 off the rel lanes
     E >>= 1

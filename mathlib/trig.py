@@ -47,13 +47,12 @@ import numpy as np
 
 import fixedfloat as ff
 from fixedfloat import Fixed, FixedFormat, from_fixed, to_fixed, where
-from fixedfloat.fixed_fast import wrap as wrap_raw
 
 from . import fixed_kernels as FK
 from .bits import U8, U32, bits_as_fixed, quiet_nan, signbit
 from .constants import pi_scaled
 from .polynomial import as_float32, check_variant, const, evaluate, evaluate_sin_or_cos, fmul
-from .word_level import word_level
+from .word_level import word_level, wrap as wrap_words
 
 __all__ = ["sin", "cos", "tan", "on_reduced_domain", "reduce_pio2", "reduce_pio2_fixed",
            "two_over_pi_bits"]
@@ -494,7 +493,7 @@ def _residuals_words(t: np.ndarray, thb: np.ndarray, qb: np.ndarray) -> tuple:
     P *= mq
     lo = P < _P_SPLIT
     P <<= lo.view(np.uint8).astype(np.int64)       # P 2^s
-    E = wrap_raw(np.subtract(np.int64(_P_ONE), P, out=P), _E32, inplace=True)
+    E = wrap_words(np.subtract(np.int64(_P_ONE), P, out=P), _E32)
     tl = (thb.view(np.float32) * _SCALE_U).astype(np.int64)
     np.subtract(t, tl, out=tl)
     tl <<= np.int64(_TL_FMT.exp - FK.U_FMT.exp)

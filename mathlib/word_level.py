@@ -38,7 +38,7 @@ from fixedfloat.cycles import counting
 from fixedfloat.engine import current_engine
 
 __all__ = ["word_level", "operations_only", "Words", "WordRangeError", "words", "const", "mul",
-           "add", "sub", "cast", "select", "reinterpret", "fixed", "FIXED_OPS", "WORD_OPS", "run"]
+           "add", "sub", "cast", "select", "reinterpret", "fixed", "wrap", "FIXED_OPS", "WORD_OPS", "run"]
 
 _OPS_ONLY = [0]
 
@@ -116,14 +116,20 @@ def _into(r, e: int, lo: int, hi: int, out: FixedFormat) -> Words:
             r[...] = 0
     if out.min_raw <= lo and hi <= out.max_raw:
         return Words(r, out.exp, lo, hi)
-    if out.signed:
-        sh = _I64(64 - out.size)
+    return Words(wrap(r, out), out.exp, out.min_raw, out.max_raw)
+
+
+def wrap(v: np.ndarray, fmt: FixedFormat) -> np.ndarray:
+    """int64 words ``v`` reduced modulo 2^size into ``fmt``'s range *in place* (the Fixed
+    operations' "high bits wrapped"); returns ``v``."""
+    if fmt.signed:
+        sh = _I64(64 - fmt.size)
         if sh:
-            r <<= sh
-            r >>= sh
+            v <<= sh
+            v >>= sh
     else:
-        r &= _I64((1 << out.size) - 1)
-    return Words(r, out.exp, out.min_raw, out.max_raw)
+        v &= _I64((1 << fmt.size) - 1)
+    return v
 
 
 def _shifted(a: Words, e: int):

@@ -208,31 +208,6 @@ def test_shift_right_by_twin(fmt, stages):
                            for i in bad[:5]]
 
 
-# ----------------------------------------------------------- the narrowed conversion
-
-@pytest.mark.parametrize("mode", MODES)
-@pytest.mark.parametrize("fmt", [FixedFormat(62, 60), FixedFormat(62, 59)])
-def test_narrowed_to_odd_converts_like_the_wide_value(mode, fmt):
-    """The twins' 53-bit round to odd of a 62-bit angle converts to the binary32 of the
-    62-bit value (from_fixed of it), in every mode: values a binary32 apart plus offsets that
-    make exact values, ties and near-ties, and offsets in the 9 dropped bits; magnitudes
-    from 2^-2 to the format's top, the range the twins convert (and 0)."""
-    rng = np.random.default_rng(155)
-    top = fmt.size - 2 - fmt.exp                              # values below 2^top
-    v = (2.0 ** rng.uniform(-2, top, 4000)).astype(np.float32).astype(np.float64)
-    base = np.array([int(a * 2.0 ** fmt.exp) for a in v], dtype=np.int64)   # exact
-    ulp = np.array([1 << (int(np.frexp(a)[1]) - 24 + fmt.exp) for a in v], dtype=np.int64)
-    offsets = [0, 1, 2, 255, 256, 257, 511, 512, 513, -1, -256, -511, -512]
-    r = [base + o for o in offsets] + [base + ulp // 2 + o for o in offsets]
-    r = np.concatenate(r + [np.array([0, (1 << (fmt.size - 1)) - 1])])
-    r = r[(r >= 0) & (r <= fmt.max_raw)]
-    with ff.engine("fast"), _context(mode):
-        want = ff.from_fixed(Fixed.from_raw(r, fmt)).bits
-        got = ff.from_fixed(arctan._narrowed_to_odd(r.copy(), fmt)).bits
-    bad = np.flatnonzero(got != want)
-    assert bad.size == 0, [(int(r[i]), hex(int(got[i])), hex(int(want[i]))) for i in bad[:5]]
-
-
 # ---------------------------------------------------------------------------- cycles
 
 def test_cycle_counts_run_the_operations(monkeypatch):

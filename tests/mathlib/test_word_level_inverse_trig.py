@@ -164,32 +164,3 @@ def test_cycle_count_runs_the_operations(monkeypatch, name):
         assert reference.cycles == counted.cycles and not called
         assert np.array_equal(y.bits, y_ops.bits)
         assert np.array_equal(fn(x).bits, y.bits) and called
-
-
-@pytest.mark.parametrize("fmt", [IT.FK.R_FMT, IT.FK.Q_FMT])
-@pytest.mark.parametrize("ftz", [False, True])
-def test_from_fixed_words_is_the_conversion(fmt, ftz):
-    """``_from_fixed_words`` against ``ff.from_fixed`` (nearest-even, and through it in
-    another mode): binary32 ties and their neighbours at every bit length, where rounding to
-    odd first must not round twice, and random raws over the whole format."""
-    rng = np.random.default_rng(21)
-    top = fmt.size - 1 if fmt.signed else fmt.size
-    ties = []
-    for length in range(1, top + 1):               # raws of each bit length ...
-        m = rng.integers(1 << max(length - 1, 0), 1 << length, 64)
-        if length > 24:                            # ... made binary32 ties, then moved
-            m = (m >> (length - 25) | 1) << (length - 25)
-        ties.append(m)
-    m = np.concatenate(ties)
-    raws = np.concatenate([m + d for d in (-2, -1, 0, 1, 2)] + [
-        rng.integers(fmt.min_raw, fmt.max_raw, 20_000, endpoint=True),
-        np.array([0, 1, -1, fmt.min_raw, fmt.max_raw])])
-    raws = np.concatenate([raws, -raws])
-    raws = raws[(raws >= fmt.min_raw) & (raws <= fmt.max_raw)]
-    for mode in ("half_even", "zero"):
-        with ff.engine("fast"), ff.flush_to_zero(ftz), ff.rounding(mode):
-            got = IT._from_fixed_words(raws, fmt)
-            want = ff.from_fixed(ff.Fixed.from_raw(raws, fmt)).bits
-        bad = np.flatnonzero(got != want)
-        assert bad.size == 0, (mode, [(int(raws[i]), hex(int(got[i])), hex(int(want[i])))
-                                      for i in bad[:5]])
