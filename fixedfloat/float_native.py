@@ -19,6 +19,11 @@ Why the FPU's result is that, per op:
   same sign.  The lanes in (0, 2**emin] (subnormal, or 2**emin itself, which the exact value
   may have reached from just below) are recomputed by the integer path.
 * ``sqrt``: the operand flushed; the root of a normal number is normal.
+* binary64 -> binary32 (``narrow``): IEEE 754 fixes the conversion in every direction (the
+  cast is among ``fpu_rounding``'s self-checked operations).  With flush-to-zero the lanes
+  whose operand lies below 2**-126 in magnitude (subnormal binary64 operands among them) are
+  recomputed by the integer path: above it the result is normal (rounding is monotone and
+  2**-126 is a binary32), so nothing flushes there.
 * comparisons: nothing lies between a subnormal and a normal number but the zero, so a
   subnormal operand compares with a normal one (or an infinity or NaN) as its zero does; only
   where both are subnormal or zero does the flush change the answer: then they are equal.
@@ -35,7 +40,7 @@ from . import float_fast, fpu_rounding
 from .float_carrier import any_magnitude_in, flushed_compare_fix, magnitude_in
 from .float_format import FLOAT32, FLOAT64, FloatFormat
 
-__all__ = ["FORMATS", "handles", "binary", "sqrt", "compare"]
+__all__ = ["FORMATS", "handles", "binary", "sqrt", "compare", "narrow"]
 
 #: the formats this module computes, and their numpy float types
 FORMATS = {FLOAT32: np.float32, FLOAT64: np.float64}
@@ -96,6 +101,22 @@ def sqrt(p: np.ndarray, fmt: FloatFormat, mode: str = "half_even", ftz: bool = T
     """Square root of encodings ``p`` (module docstring)."""
     x = _flush(p, fmt) if ftz else p
     return _op(mode, np.sqrt, x.view(FORMATS[fmt])).view(p.dtype)
+
+
+def narrow(p: np.ndarray, mode: str = "half_even", ftz: bool = False) -> np.ndarray:
+    """binary64 encodings ``p`` (uint64) converted to binary32 encodings (uint32) in ``mode``
+    ("half_even" or a direction ``handles`` accepts), with or without flush-to-zero (module
+    docstring); NaNs quieted with their top payload bits, as the CPU's cast does."""
+    x = p.view(np.float64)
+    r = _op(mode, np.ndarray.astype, x, np.float32).view(np.uint32)
+    if ftz:
+        with np.errstate(invalid="ignore"):
+            tiny = np.abs(x) < 2.0 ** FLOAT32.emin
+        if tiny.any():
+            idx = np.flatnonzero(tiny.reshape(-1))
+            r.reshape(-1)[idx] = float_fast.convert(p.reshape(-1)[idx].astype(np.uint64), FLOAT64,
+                                                    FLOAT32, mode, True).astype(np.uint32)
+    return r
 
 
 def compare(p: np.ndarray, q: np.ndarray, fmt: FloatFormat, op: str) -> np.ndarray:

@@ -168,6 +168,9 @@ class Float(HostArray):
                 (mode == "half_even" or src == FLOAT32):
             # the CPU's cvtss2sd (exact) / cvtsd2ss (nearest-even); NaNs quieted
             fast = lambda x: x.view(_NATIVE[src]).astype(_NATIVE[fmt]).view(fmt.bits_dtype)
+        elif src == FLOAT64 and fmt == FLOAT32 and (mode == "half_even" or
+                                                    _native.handles(FLOAT64, mode, ftz)):
+            fast = lambda x: _native.narrow(x, mode, ftz)           # the CPU's cast, any mode
         else:
             fast = lambda x: _fast.convert(x.reshape(-1), src, fmt, mode, ftz)
         with np.errstate(all="ignore"):

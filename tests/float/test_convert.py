@@ -525,3 +525,39 @@ def test_direct_int64_to_float32_cast_and_its_fallback_vs_fraction(monkeypatch):
         assert not C._direct_f32(fx, FLOAT32, "half_even")
         assert Float.from_fixed(x, FLOAT32).bits.tolist() == want, fx
         monkeypatch.undo()
+
+
+@pytest.mark.parametrize("ftz", [False, True])
+@pytest.mark.parametrize("mode", ["half_even", "zero", "down", "up"])
+def test_binary64_to_binary32_on_the_cpu_vs_fraction(mode, ftz):
+    """binary64 -> binary32 in nearest-even and the FPU's directions, with and without
+    flush-to-zero (float_native.narrow; the tiny lanes by the integer path), against the
+    Fraction reference: binary32 ties and their binary64 neighbours in every binade, the
+    flush boundary 2^-126 and its midpoint from below, the overflow edge, binary64
+    subnormals and random encodings; NaNs and infinities against the integer path."""
+    from fixedfloat import float_fast as F
+    rng = np.random.default_rng(64 + ftz)
+    vals = []
+    for e in list(range(-152, -120)) + list(range(-5, 5)) + list(range(124, 129)):
+        sig = rng.integers(1 << 23, 1 << 24, 8)
+        for s in sig:
+            mid = (2 * int(s) + 1) * 2.0 ** (e - 24)          # a binary32 midpoint
+            vals += [mid, np.nextafter(mid, 0), np.nextafter(mid, np.inf)]
+    edge = 2.0 ** -126
+    vals += [edge, np.nextafter(edge, 0), edge - 2.0 ** -151, np.nextafter(edge - 2.0 ** -151, 0),
+             np.nextafter(edge - 2.0 ** -151, 1), 2.0 ** -149, 2.0 ** -150, 5e-324, 2.2e-308,
+             float(np.finfo(np.float32).max), 2.0 ** 128 - 2.0 ** 103, 2.0 ** 128, 1e300, 0.0]
+    bits = np.array(vals, np.float64).view(np.uint64)
+    bits = np.concatenate([bits, bits | np.uint64(1 << 63),
+                           rng.integers(0, FLOAT64.inf_bits, 20000, dtype=np.uint64)])
+    specials = np.array([FLOAT64.inf_bits, FLOAT64.inf_bits | (1 << 63), FLOAT64.default_nan,
+                         FLOAT64.inf_bits + 5, FLOAT64.inf_bits | (1 << 51) | (3 << 29)], np.uint64)
+    with ff.rounding(mode), flush_to_zero(ftz):
+        got = Float.from_bits(bits, FLOAT64).to_format(FLOAT32).bits
+        got_sp = Float.from_bits(specials, FLOAT64).to_format(FLOAT32).bits
+    for g, b, v in zip(got, bits, (Fraction(float(x)) for x in bits.view(np.float64))):
+        want = _encode_ftz(v, _rfmt(FLOAT32), mode) if ftz else R.encode(v, _rfmt(FLOAT32), mode)
+        if v == 0:                                    # a Fraction has no sign: the operand's
+            want = int(b >> np.uint64(63)) << 31
+        assert int(g) == want, (mode, ftz, v, hex(int(g)), hex(want))
+    assert got_sp.tolist() == F._exact_convert(specials, FLOAT64, FLOAT32, mode, ftz).tolist()
