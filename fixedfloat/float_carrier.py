@@ -662,17 +662,28 @@ def _convert_kernel(src, dst, mode, ftz):
     enc = _encoder(dst, C, mode, _tiny_check(dst, C, mode, ftz, exact=True))
     emin, inf = C.ftype(2.0 ** src.emin), src.bits_dtype(src.inf_bits)
     sub_top = (1 << src.man_bits) - 1
+    # a widening into the carrier's own format: every (flushed) operand is exactly a dst
+    # value, and with flush-to-zero no result is below dst's 2**emin: the decoded value is
+    # the result (no rounding, nothing to flush)
+    exact = (dst == C.fmt and dst.man_bits >= src.man_bits and src.emax <= dst.emax
+             and src.emin - src.man_bits >= dst.emin - dst.man_bits
+             and (not ftz or src.emin >= dst.emin))
 
     def kernel(a, out, rnd):
         with np.errstate(all="ignore"):
             x = dec(a)
             if ftz and any_magnitude_in(a, src, sub_top):
                 np.multiply(x, np.abs(x) >= emin, out=x)
-        bad = enc(x.view(C.utype), out, rnd)
-        if src.exp_bits < C.fmt.exp_bits and a.size:   # infinities and NaNs decode to numbers
+        if exact:
+            out[...] = x.view(C.utype)
+            bad = None
+        else:
+            bad = enc(x.view(C.utype), out, rnd)
+        # infinities and NaNs decode to numbers (or, exact widening, NaNs unquieted)
+        if (exact or src.exp_bits < C.fmt.exp_bits) and a.size:
             m = a & inf
             if m.max() == inf:
-                bad |= m == inf
+                bad = (m == inf) if bad is None else bad | (m == inf)
         return bad
     return kernel
 

@@ -561,3 +561,30 @@ def test_binary64_to_binary32_on_the_cpu_vs_fraction(mode, ftz):
             want = int(b >> np.uint64(63)) << 31
         assert int(g) == want, (mode, ftz, v, hex(int(g)), hex(want))
     assert got_sp.tolist() == F._exact_convert(specials, FLOAT64, FLOAT32, mode, ftz).tolist()
+
+
+@pytest.mark.parametrize("src", [FLOAT16, BFLOAT16], ids=lambda f: f.name)
+def test_widening_every_16_bit_encoding_vs_fraction(src):
+    """binary16 / bfloat16 -> binary32 / binary64 (exact widenings: the carrier's decoded value
+    is the result, float_carrier's ``exact`` kernel) for all 65536 encodings, every rounding
+    mode, with and without flush-to-zero: finite values against the Fraction reference (exact,
+    so one encoding for every mode; a flushed subnormal is a zero of its sign), infinities
+    and NaNs (quieted, top payload bits kept) against the integer path."""
+    from fixedfloat import float_fast as F
+    bits = np.arange(1 << 16, dtype=np.uint64)
+    decoded = [R.value(int(b), _rfmt(src)) for b in bits]
+    finite = np.array([not isinstance(v, str) for v, _ in decoded])
+    mag = bits & np.uint64((1 << (src.width - 1)) - 1)
+    sub = (mag > 0) & (mag < (1 << src.man_bits))
+    for dst in (FLOAT32, FLOAT64):
+        want = np.array([(s << (dst.width - 1)) if isinstance(v, str) or v == 0
+                         else R.encode(v, _rfmt(dst), "half_even") for v, s in decoded], np.uint64)
+        signed_zero = (bits >> np.uint64(src.width - 1)) << np.uint64(dst.width - 1)
+        for ftz in (False, True):
+            w = np.where(sub, signed_zero, want) if ftz else want
+            for mode in ("half_even", "zero", "down", "up", "half_away", "half_up", "odd"):
+                with ff.rounding(mode), flush_to_zero(ftz):
+                    got = Float.from_bits(bits, src).to_format(dst).bits.astype(np.uint64)
+                assert np.array_equal(got[finite], w[finite]), (src.name, dst.name, mode, ftz)
+                assert np.array_equal(got[~finite], F._exact_convert(bits[~finite], src, dst,
+                                                                     mode, ftz))
