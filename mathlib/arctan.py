@@ -95,16 +95,8 @@ def _trusted(raw: np.ndarray, fmt: FixedFormat) -> Fixed:
 
 
 def _pick(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``where(c, a, b)`` for int64 words with |a - b| < 2^63, as b + c (a - b): cheaper
-    than a masked select on unpredictable lanes.  Overwrites ``a``."""
-    a -= b
-    a *= c
-    a += b
-    return a
-
-
-def _pick_bits(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``where(c, a, b)`` for unsigned words, as b ^ c (a ^ b).  Overwrites ``a``."""
+    """``where(c, a, b)`` for integer words (c: bool or 0/1), as b ^ c (a ^ b): cheaper than a
+    masked select on unpredictable lanes.  Overwrites ``a``."""
     a ^= b
     a *= c
     a ^= b
@@ -233,7 +225,7 @@ def _atan_exact_words(x):
     qr = np.subtract(onep, _I64(int(FK.ONE_Q.raw)), out=t)    # exact at 2^-30, then 2^-31
     qr <<= _I64(FK.Q_FMT.exp - FK.ONEQ_FMT.exp)
     qf = from_fixed(_trusted(wrap_words(qr, FK.Q_FMT), FK.Q_FMT))
-    y = _pick_bits(small, (ax + ax * qf).bits, rf.bits)
+    y = _pick(small, (ax + ax * qf).bits, rf.bits)
     return _finish_sign_nan(y, x.bits, ((nan, x.bits),), shape)
 
 

@@ -1,4 +1,6 @@
 """exp, exp2, log, log2, pow, sqrt on binary32 ``Float``, from fixedfloat ops (seed 6.1.4).
+(One module of about 850 lines on purpose: the functions share one reduction and one fixed
+exp2 kernel, and each word-level twin sits beside the operations it mirrors.)
 
 Every function takes a binary32 ``Float`` (or anything numpy converts to float32) and a
 ``variant`` ("exact" or "fast"; anything else raises ValueError) and returns a binary32
@@ -56,8 +58,7 @@ integer steps of log/log2 (``_log_exact_words``, ``_log_fast_words``), exp2/exp
 the specials' selects run on numpy int64 / uint32 words, and pow's binary32 steps as numpy
 float32 operations (``_NativeArith``, which the fast engine's binary32 nearest-even ops are),
 with the same bits (tests/mathlib/test_word_level_exponential.py); elsewhere (microcode, a
-cycle count, ``operations_only()``) the PE operations run unchanged.  Each twin sits beside
-the operations it mirrors, which makes this module ~850 lines.
+cycle count, ``operations_only()``) the PE operations run unchanged.
 
 ``DOMAINS`` states each function's valid domain (where the precision targets hold; outside
 it results are the overflow/underflow/special values above).  ``FUNCTIONS`` maps each name to

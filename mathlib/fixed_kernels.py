@@ -58,16 +58,21 @@ def fixed_coefficients(name: str, variant: str, fmt: FixedFormat) -> tuple:
 
 
 def _horner(o, coef, t, fmt):
-    p = o.const(coef[-1])
+    """Horner in ``o``'s operations on coefficients already in its form (``o.const``)."""
+    p = coef[-1]
     for c in coef[-2::-1]:
-        p = o.add(o.mul(p, t, fmt), o.const(c), fmt)
+        p = o.add(o.mul(p, t, fmt), c, fmt)
     return p
+
+
+def _lifted(o, coef):
+    return tuple(o.const(c) for c in coef)
 
 
 def horner_fixed(coef: tuple, t: Fixed, fmt: FixedFormat) -> Fixed:
     """p = c[n-1]; p = p*t + c[j] for j = n-2..0 in fixed point: each product truncated
     (floor) into ``fmt``, each sum exact in ``fmt`` (the caller bounds |p| within ``fmt``)."""
-    return W.run(lambda o, t: _horner(o, coef, t, fmt), (t,), fmt)
+    return W.run(lambda o, t: _horner(o, _lifted(o, coef), t, fmt), (t,), fmt)
 
 
 def _check_form(name: str, form: str) -> None:
@@ -85,7 +90,7 @@ def _square(o, u):
 
 
 def _ratio(o, coef, x2):
-    return o.mul(x2, _horner(o, coef, x2, P_FMT), Q_FMT)
+    return o.mul(x2, _horner(o, _lifted(o, coef), x2, P_FMT), Q_FMT)
 
 
 def _exact_coefficients(name: str, form: str) -> tuple:
@@ -149,21 +154,12 @@ def _sin_or_cos(o, u, want_sin):
     sin_c, cos_c = _sin_cos_coefficients()
     u31, x2 = _square(o, u)
     coef = tuple(o.select(want_sin, o.const(a), o.const(b)) for a, b in zip(sin_c, cos_c))
-    p = _horner(_Lifted(o), coef, x2, P_FMT)
+    p = _horner(o, coef, x2, P_FMT)
     m = o.select(want_sin, u31, o.cast(x2, U31))
     tail = o.mul(m, o.mul(x2, p, Q_FMT), U_FMT)
     half = o.reinterpret(x2, HALF_X2_FMT)           # u^2 / 2: the same bytes (no PE work)
     head = o.select(want_sin, u, o.sub(o.const(ONE), half, U_FMT))
     return o.add(head, tail, U_FMT)
-
-
-class _Lifted:
-    """``o`` whose ``const`` passes values through (coefficients already lifted)."""
-    def __init__(self, o):
-        self._o = o
-
-    def __getattr__(self, name):
-        return (lambda x: x) if name == "const" else getattr(self._o, name)
 
 
 def sin_or_cos(u: Fixed, want_sin) -> Fixed:
